@@ -26,6 +26,31 @@ def _fail(exc: Exception, code: int) -> None:
     raise typer.Exit(code)
 
 
+def _refuse_overwrite(force: bool, *outputs: Path | None) -> None:
+    for out in outputs:
+        if out is not None and out.exists() and not force:
+            raise InputError(out, "(output)", "exists; pass --force to overwrite")
+
+
+def _command_line_options(make, **kw):
+    """Integrator options from command-line values; errors name the option."""
+    try:
+        return make(**kw)
+    except InputError as exc:
+        raise InputError("<command line>", f"--{exc.field}", exc.problem) from None
+
+
+def _report(result, printer, json_out: bool, plot: Path | None, save: Path | None) -> None:
+    """Print the JSON summary, or the tables and the files written."""
+    if json_out:
+        typer.echo(json.dumps(result.summary()))
+        return
+    printer(result)
+    for label, path in (("figure", plot), ("histories", save)):
+        if path is not None:
+            console.print(f"wrote {label}: {path}")
+
+
 def _load_vault_inputs(trial: str, friction: str | None, params: Path | None):
     from handspring.models.vault_parameters import FRICTION_KINDS, default_parameters, load_parameters
     from handspring.trials.vault_trial import load_vault_trial, resolve_trial
@@ -83,15 +108,13 @@ def simulate_vault_cmd(
         from handspring.integrate.simulate import SimulationOptions
         from handspring.models.vault import simulate_vault
 
-        options = SimulationOptions(rtol=rtol, atol=atol, method=method)
-        try:
+        def make(**kw):
+            options = SimulationOptions(**kw)
             options.validate()
-        except InputError as exc:
-            raise InputError("<command line>", f"--{exc.field}", exc.problem) from None
+            return options
 
-        for out in (plot, save):
-            if out is not None and out.exists() and not force:
-                raise InputError(out, "(output)", "exists; pass --force to overwrite")
+        options = _command_line_options(make, rtol=rtol, atol=atol, method=method)
+        _refuse_overwrite(force, plot, save)
         t, p = _load_vault_inputs(trial, friction, params)
         result = simulate_vault(t, p, options)
     except InputError as exc:
@@ -107,13 +130,69 @@ def simulate_vault_cmd(
 
         measured = dict(t.measured_histories, time=t.time) if t.measured_histories else None
         plot_vault_contact(result, plot, measured)
-    if json_out:
-        typer.echo(json.dumps(result.summary()))
-        return
-    _print_vault(result)
-    for label, path in (("figure", plot), ("histories", save)):
-        if path is not None:
-            console.print(f"wrote {label}: {path}")
+    _report(result, _print_vault, json_out, plot, save)
+
+
+def _print_landing(result) -> None:
+    s = result.summary()
+    console.print(f"landing after the [bold]{s['vault']}[/]-rotating vault, Model [bold]{s['model']}[/] "
+                  f"({s['duration_s'] * 1e3:.0f} ms from touchdown; {s['data_origin']})")
+    t = Table(title="peaks", show_header=True)
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    t.add_row("vertical GRF (N)", f"{s['peak_vgrf']:.0f}")
+    t.add_row("horizontal GRF (N)", f"{s['peak_hgrf']:.0f}")
+    for joint, v in s["peak_jrf"].items():
+        t.add_row(f"{joint} reaction (N){' bone-on-bone' if s['model'] == 3 and joint != 'shoulder' else ''}", f"{v:.0f}")
+    for bone, v in s["peak_bending_moment"].items():
+        t.add_row(f"mid-{bone} bending moment (N·m)", f"{v:.1f}")
+    console.print(t)
+    console.print(f"{len(result.switches)} switches, {result.n_steps} steps, {result.n_rhs} RHS evaluations, "
+                  f"{result.wall_time_s * 1e3:.2f} ms")
+
+
+@simulate_app.command("landing")
+def simulate_landing_cmd(
+    model: int = typer.Option(1, help="1 torque generators | 2 with series elastic components | 3 lumped muscles"),
+    vault: str = typer.Option("backward", help="backward | forward (Table A7 touchdown, Table A8 activations)"),
+    activations: Path | None = typer.Option(None, help="activation TOML file (default: Table A8)"),
+    params: Path | None = typer.Option(None, help="landing parameter TOML file (default: Tables A1-A8)"),
+    json_out: bool = typer.Option(False, "--json", help="print one JSON object instead of tables"),
+    plot: Path | None = typer.Option(None, help="write the landing figure (PNG, PDF or SVG)"),
+    save: Path | None = typer.Option(None, help="write the full time histories (.csv or .npz)"),
+    force: bool = typer.Option(False, help="overwrite existing output files"),
+    method: str = typer.Option("dp5", help="integrator: dp5 (explicit) | rosw (Rosenbrock-W, stiff)"),
+    rtol: float = typer.Option(None, help="relative tolerance (default: the landing default)"),
+    atol: float = typer.Option(None, help="absolute tolerance (m, rad, m/s, rad/s)"),
+):
+    """Simulate the first 100 ms of a landing on the multi-layer mat."""
+    try:
+        from handspring.models.landing import landing_options, simulate_landing
+        from handspring.models.landing_activations import load_activations
+        from handspring.models.landing_parameters import default_landing_parameters, load_landing_parameters
+
+        if model not in (1, 2, 3):
+            raise InputError("<command line>", "--model", f"must be 1, 2 or 3, got {model}")
+        if vault not in ("backward", "forward"):
+            raise InputError("<command line>", "--vault", f"must be backward or forward, got {vault!r}")
+        options = _command_line_options(landing_options, rtol=rtol, atol=atol, method=method)
+        _refuse_overwrite(force, plot, save)
+        p = load_landing_parameters(params) if params else default_landing_parameters()
+        acts = load_activations(activations, p) if activations else None
+        result = simulate_landing(p, vault, model, acts, options)
+    except InputError as exc:
+        _fail(exc, 2)
+    except SimulationError as exc:
+        _fail(exc, 3)
+    if save is not None:
+        from handspring.models.landing_output import save_histories
+
+        save_histories(result, save, overwrite=True)
+    if plot is not None:
+        from handspring.viz.landing_plots import plot_landing
+
+        plot_landing(result, plot)
+    _report(result, _print_landing, json_out, plot, save)
 
 
 @app.callback()

@@ -24,6 +24,10 @@ from handspring.engine.model import Model
 CT_GAP, CT_VN, CT_VT, CT_FN, CT_FT, CT_X, CT_Y, CT_TX, CT_TY, CT_S = range(10)
 # columns of Data.friction
 FRI_VT, FRI_FN_SUM, FRI_HOLD = range(3)
+# rows of Data.aux
+AUX_VALUE, AUX_RATE = 0, 1
+# columns of Data.actuator
+ACTD_TORQUE, ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_OMEGA_EXTENSOR, ACTD_OMEGA_FLEXOR = range(5)
 
 
 class Data(NamedTuple):
@@ -42,6 +46,10 @@ class Data(NamedTuple):
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
     #                      tangential position s = (P - O)·t along the surface (m)
     friction: np.ndarray  # (nr, 3) reference v_t (m/s), ΣR_n (N), holding force F_s (N)
+    aux: np.ndarray  # (2, n_aux) auxiliary states and their rates
+    actuator: np.ndarray  # (na, 5) net joint torque (N·m, positive extending, multiplier applied),
+    #                       extensor and flexor torques (N·m, one generator, >= 0), extensor and
+    #                       flexor contractile shortening velocities (°/s; series elastic only)
     status: np.ndarray  # (2,) int: [code, detail index]
 
 
@@ -53,5 +61,6 @@ def make_data(model: Model) -> Data:
     return Data(
         gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), frame=frame,
         frame_jac=np.zeros((nf, 3, nf)), point_jac=np.zeros((3, nf)), mats=np.zeros((2, nf, nf)),
-        contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), status=np.zeros(2, np.int64),
+        contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
+        actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )

@@ -1,8 +1,8 @@
 """The forward pass: named stages from state to accelerations (MuJoCo's
 ``mj_forward``) and the right-hand side of the first-order ODE.
 
-State vector y = [q_free, q̇_free] (free coordinates in ``model.free_coord``
-order). Mode vector (ints): ``mode[:nc]`` contact active flags,
+State vector y = [q_free, q̇_free, aux] (free coordinates in ``model.free_coord``
+order; ``aux``: the ``model.n_aux`` first-order actuator states). Mode vector (ints): ``mode[:nc]`` contact active flags,
 ``mode[nc:nc+nr]`` friction states, ``mode[nc+nr:]`` sliding directions (±1).
 
 Equations of motion over the free columns, with prescribed accelerations in
@@ -17,6 +17,8 @@ holding force is λ = (M q̈)_l - (Q - h)_l.
 from __future__ import annotations
 
 from handspring.engine.data import (
+    AUX_RATE,
+    AUX_VALUE,
     CT_GAP,
     FR_FX,
     FR_FY,
@@ -54,7 +56,7 @@ STATUS_PENETRATION = 3
 
 @kernel
 def load_state(model, data, y):
-    """Copy the free coordinates and velocities from y; set the column map."""
+    """Copy the free coordinates, velocities and auxiliary states from y; set the column map."""
     nfree = model.n_free
     for k in range(model.n_frame):
         data.colmap[k] = model.frame_i[k, FRAME_FREE_INDEX]
@@ -62,6 +64,8 @@ def load_state(model, data, y):
         k = model.free_coord[j]
         data.gen[GEN_Q, k] = y[j]
         data.gen[GEN_QD, k] = y[nfree + j]
+    for j in range(model.n_aux):
+        data.aux[AUX_VALUE, j] = y[2 * nfree + j]
 
 
 @kernel
@@ -158,6 +162,8 @@ def rhs(model, data, t, y, mode, dydt):
     for j in range(n):
         dydt[j] = y[n + j]
         dydt[n + j] = data.gen[GEN_QDD, model.free_coord[j]]
+    for j in range(model.n_aux):
+        dydt[2 * n + j] = data.aux[AUX_RATE, j]
     for r in range(model.n_friction):
         lcol = locked_column(model, mode, r)
         if lcol >= 0:

@@ -72,12 +72,16 @@ SPRING_REST, SPRING_K1, SPRING_K2, SPRING_C1, SPRING_C2, SPRING_K3 = range(6)
 PSPRING_FRAME_A, PSPRING_FRAME_B = 0, 1
 PSPRING_AX, PSPRING_AY, PSPRING_BX, PSPRING_BY, PSPRING_K, PSPRING_C, PSPRING_REST = range(7)
 # actuator_i / actuator_f (a pair of torque generators on one coordinate)
-ACTUATOR_COORD, ACTUATOR_KIND = 0, 1
-ACTUATOR_TORQUE_GENERATORS = 0
+ACTUATOR_COORD, ACTUATOR_KIND, ACTUATOR_AUX_ADR = 0, 1, 2
+ACTUATOR_TORQUE_GENERATORS = 0  # generators act directly on the joint (no internal state)
+ACTUATOR_SERIES_ELASTIC = 1  # each generator in series with an elastic component (2 contractile-angle states)
 ACT_ANGLE_OFFSET, ACT_SIGN, ACT_MULTIPLIER = 0, 1, 2
 ACT_EXTENSOR, ACT_FLEXOR = 3, 13  # first columns of the two 10-column torque-generator rows
 ACT_EXTENSOR_ACTIVATION, ACT_FLEXOR_ACTIVATION = 23, 27  # first columns of the 4-column activation profiles
-ACTUATOR_F_COLUMNS = 31
+ACT_SEC_STIFFNESS = 31  # extensor, flexor series elastic stiffness (N·m/rad, one generator)
+ACT_PLATEAU = 33  # extensor ω_peak (°/s), plateau slope (N·m per °/s), flexor ω_peak, slope (actuators.series_elastic)
+ACT_OMEGA_FLOOR = 37  # extensor, flexor fastest lengthening of the contractile element (°/s, negative)
+ACTUATOR_F_COLUMNS = 39
 # contact_i / contact_f
 CONTACT_LAW, CONTACT_FRAME, CONTACT_SURFACE_FRAME = 0, 1, 2
 (CONTACT_POINT_X, CONTACT_POINT_Y, CONTACT_ORIGIN_X, CONTACT_ORIGIN_Y, CONTACT_TANGENT_X,
@@ -103,6 +107,7 @@ class Model(NamedTuple):
     n_spring: int
     n_point_spring: int
     n_actuator: int
+    n_aux: int  # first-order states after [q_free, q̇_free] (contractile angles of series elastic actuators)
     gravity: np.ndarray  # (2,) m/s², world frame
 
     frame_i: np.ndarray  # (nf, 3) int: parent (-1 world), joint type JOINT_*, free column (-1 prescribed)
@@ -123,11 +128,12 @@ class Model(NamedTuple):
     point_spring_f: np.ndarray  # (np, 7): A x, y (m, frame A); B x, y (m, frame B); k (N/m);
     #                               c (N·s/m); rest length (m)
 
-    actuator_i: np.ndarray  # (na, 2) int: coordinate, kind ACTUATOR_*
-    actuator_f: np.ndarray  # (na, 31): joint angle offset (deg) and sign (θ = offset + sign·q in degrees),
+    actuator_i: np.ndarray  # (na, 3) int: coordinate, kind ACTUATOR_*, first auxiliary state (-1 none)
+    actuator_f: np.ndarray  # (na, 39): joint angle offset (deg) and sign (θ = offset + sign·q in degrees),
     #                          multiplier (e.g. 2 for both legs), extensor and flexor torque-generator
     #                          rows (10 each, see actuators.torque_generator), extensor and flexor
-    #                          activation profiles (4 each, see actuators.activation)
+    #                          activation profiles (4 each, see actuators.activation); series elastic
+    #                          only: SEC stiffnesses, eccentric plateaus and lengthening floors
 
     contact_i: np.ndarray  # (nc, 3) int: law CONTACT_LAW_*, frame of the point, frame of the surface (-1 world)
     contact_f: np.ndarray  # (nc, 9): point x, y (m, own frame); surface origin x, y and unit tangent
@@ -138,6 +144,11 @@ class Model(NamedTuple):
     #                          reference contact, locked coordinate (two-state)
     friction_f: np.ndarray  # (nr, 6): μ_s, μ_k (pseudo-Coulomb: μ), v0 (m/s), b (kg/s), v_lim (m/s),
     #                          viscous cap (1: pseudo-Coulomb |R_t| <= μ R_n in the viscous regime)
+
+
+def state_size(model: Model) -> int:
+    """Length of the continuous state y = [q_free, q̇_free, auxiliary states]."""
+    return 2 * model.n_free + model.n_aux
 
 
 def mode_size(model: Model) -> int:

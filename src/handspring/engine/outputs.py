@@ -18,6 +18,7 @@ from handspring.engine.data import (
     CT_S,
     CT_VN,
     CT_VT,
+    FR_ANGLE,
     FRI_HOLD,
     FRI_VT,
     GEN_Q,
@@ -33,9 +34,12 @@ from handspring.engine.loads import joint_reactions
 
 @kernel
 def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, gap, cs, vn, vt, fn, ft,
-                     fr_vt, fr_hold, com, ang_mom, reactions):
+                     fr_vt, fr_hold, com, ang_mom, reactions, frame_angle, actuator):
     """Fill the output arrays (first axis: sample) for the first ``n_valid`` samples.
 
+    ``frame_angle``: world angle of every frame (rad); ``actuator``: the
+    actuator table (net, extensor and flexor torques, contractile velocities;
+    see :class:`handspring.engine.data.Data`).
     ``group``: frames whose CoM (m, m/s) and angular momentum about that CoM
     (kg·m²/s) are reported in ``com`` (x, y, vx, vy) and ``ang_mom``.
     Returns the first non-zero status, or 0.
@@ -56,6 +60,9 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
         copy_into(ft[s], data.contact[:, CT_FT])
         copy_into(fr_vt[s], data.friction[:, FRI_VT])
         copy_into(fr_hold[s], data.friction[:, FRI_HOLD])
+        copy_into(frame_angle[s], data.frame[:, FR_ANGLE])
+        for i in range(model.n_actuator):
+            copy_into(actuator[s, i], data.actuator[i])
         x, yy, vx, vy, _, h = group_momentum(model, data, group)
         com[s, 0] = x
         com[s, 1] = yy

@@ -4,10 +4,16 @@ With the joint angle θ = offset + sign·q (degrees, 180° straight) and
 θ̇ = sign·q̇ (°/s, positive extending), each generator delivers its
 activation a(t) times its maximum voluntary torque at (θ, ω), ω being its own
 shortening velocity (+θ̇ for the extensor, -θ̇ for the flexor). The net
-joint torque (N·m, positive extending) is
-multiplier·(a_e T_e(θ, θ̇) - a_f T_f(θ, -θ̇)), acting on the coordinate as
-sign × net. Used by torque-driven models (the landing's Model One, a
-torque-driven vault).
+joint torque (N·m, positive extending) is multiplier·(T_e - T_f), acting on
+the coordinate as sign × net. Two kinds:
+
+* ``ACTUATOR_TORQUE_GENERATORS`` (landing Model One, a torque-driven vault):
+  T_e = a_e·T_max,e(θ, θ̇), T_f = a_f·T_max,f(θ, -θ̇).
+* ``ACTUATOR_SERIES_ELASTIC`` (Models Two and Three): each generator drives
+  the joint through a series elastic component of stiffness k (N·m/rad).
+  Its contractile angle θ_ce (rad, in joint-angle measure) is an auxiliary
+  state; T_e = k_e·max(θ_ce,e - θ, 0), T_f = k_f·max(θ - θ_ce,f, 0), and
+  the contractile rates come from :mod:`handspring.actuators.series_elastic`.
 """
 
 from __future__ import annotations
@@ -15,8 +21,20 @@ from __future__ import annotations
 import math
 
 from handspring.actuators.activation import activation
+from handspring.actuators.series_elastic import contractile_velocity
 from handspring.actuators.torque_generator import max_voluntary_torque
-from handspring.engine.data import GEN_Q, GEN_QD, GEN_QFRC_ACTUATOR
+from handspring.engine.data import (
+    ACTD_EXTENSOR,
+    ACTD_FLEXOR,
+    ACTD_OMEGA_EXTENSOR,
+    ACTD_OMEGA_FLEXOR,
+    ACTD_TORQUE,
+    AUX_RATE,
+    AUX_VALUE,
+    GEN_Q,
+    GEN_QD,
+    GEN_QFRC_ACTUATOR,
+)
 from handspring.engine.jit import kernel
 from handspring.engine.model import (
     ACT_ANGLE_OFFSET,
@@ -25,35 +43,76 @@ from handspring.engine.model import (
     ACT_FLEXOR,
     ACT_FLEXOR_ACTIVATION,
     ACT_MULTIPLIER,
+    ACT_OMEGA_FLOOR,
+    ACT_PLATEAU,
+    ACT_SEC_STIFFNESS,
     ACT_SIGN,
+    ACTUATOR_AUX_ADR,
     ACTUATOR_COORD,
+    ACTUATOR_KIND,
+    ACTUATOR_SERIES_ELASTIC,
 )
 
 RAD_TO_DEG = 180.0 / math.pi
+DEG_TO_RAD = math.pi / 180.0
+
+
+@kernel
+def _series_elastic_torques(model, data, i, theta, a_e, a_f):
+    """Extensor and flexor SEC torques (N·m, one generator each) of actuator i;
+    writes the contractile rates (rad/s) into ``data.aux``."""
+    p = model.actuator_f[i]
+    adr = model.actuator_i[i, ACTUATOR_AUX_ADR]
+    th = theta * DEG_TO_RAD
+    ce_e = data.aux[AUX_VALUE, adr]
+    ce_f = data.aux[AUX_VALUE, adr + 1]
+    t_e = max(p[ACT_SEC_STIFFNESS] * (ce_e - th), 0.0)
+    t_f = max(p[ACT_SEC_STIFFNESS + 1] * (th - ce_f), 0.0)
+    ext = p[ACT_EXTENSOR:ACT_EXTENSOR + 10]
+    flex = p[ACT_FLEXOR:ACT_FLEXOR + 10]
+    w_e = contractile_velocity(t_e, a_e, ce_e * RAD_TO_DEG, ext, p[ACT_PLATEAU], p[ACT_PLATEAU + 1],
+                               p[ACT_OMEGA_FLOOR], data.actuator[i, ACTD_OMEGA_EXTENSOR])
+    w_f = contractile_velocity(t_f, a_f, ce_f * RAD_TO_DEG, flex, p[ACT_PLATEAU + 2], p[ACT_PLATEAU + 3],
+                               p[ACT_OMEGA_FLOOR + 1], data.actuator[i, ACTD_OMEGA_FLEXOR])
+    data.actuator[i, ACTD_OMEGA_EXTENSOR] = w_e
+    data.actuator[i, ACTD_OMEGA_FLEXOR] = w_f
+    data.aux[AUX_RATE, adr] = w_e * DEG_TO_RAD  # the extensor shortens as θ_ce,e increases
+    data.aux[AUX_RATE, adr + 1] = -w_f * DEG_TO_RAD  # the flexor shortens as θ_ce,f decreases
+    return t_e, t_f
 
 
 @kernel
 def joint_torque(model, data, t, i):
-    """Net torque (N·m, positive extending) of actuator i at time t (s)."""
+    """Net torque (N·m, positive extending) of actuator i at time t (s); also
+    stores it and the generator torques in ``data.actuator``."""
     p = model.actuator_f[i]
     k = model.actuator_i[i, ACTUATOR_COORD]
     sign = p[ACT_SIGN]
     theta = p[ACT_ANGLE_OFFSET] + sign * data.gen[GEN_Q, k] * RAD_TO_DEG
-    omega = sign * data.gen[GEN_QD, k] * RAD_TO_DEG
     a_e, _, _ = activation(t, p[ACT_EXTENSOR_ACTIVATION:ACT_EXTENSOR_ACTIVATION + 4])
     a_f, _, _ = activation(t, p[ACT_FLEXOR_ACTIVATION:ACT_FLEXOR_ACTIVATION + 4])
-    t_e = max_voluntary_torque(theta, omega, p[ACT_EXTENSOR:ACT_EXTENSOR + 10])
-    t_f = max_voluntary_torque(theta, -omega, p[ACT_FLEXOR:ACT_FLEXOR + 10])
-    return p[ACT_MULTIPLIER] * (a_e * t_e - a_f * t_f)
+    if model.actuator_i[i, ACTUATOR_KIND] == ACTUATOR_SERIES_ELASTIC:
+        t_e, t_f = _series_elastic_torques(model, data, i, theta, a_e, a_f)
+    else:
+        omega = sign * data.gen[GEN_QD, k] * RAD_TO_DEG
+        t_e = a_e * max_voluntary_torque(theta, omega, p[ACT_EXTENSOR:ACT_EXTENSOR + 10])
+        t_f = a_f * max_voluntary_torque(theta, -omega, p[ACT_FLEXOR:ACT_FLEXOR + 10])
+    net = p[ACT_MULTIPLIER] * (t_e - t_f)
+    data.actuator[i, ACTD_TORQUE] = net
+    data.actuator[i, ACTD_EXTENSOR] = t_e
+    data.actuator[i, ACTD_FLEXOR] = t_f
+    return net
 
 
 @kernel
 def actuator_forces(model, data, t, ncol):
-    """Fill the actuator row of the generalised forces over the Jacobian columns."""
+    """Fill the actuator row of the generalised forces over the Jacobian columns
+    (and the contractile rates of series elastic actuators)."""
     out = data.gen[GEN_QFRC_ACTUATOR]
     for j in range(ncol):
         out[j] = 0.0
     for i in range(model.n_actuator):
+        torque = joint_torque(model, data, t, i)
         col = data.colmap[model.actuator_i[i, ACTUATOR_COORD]]
         if col >= 0:
-            out[col] += model.actuator_f[i, ACT_SIGN] * joint_torque(model, data, t, i)
+            out[col] += model.actuator_f[i, ACT_SIGN] * torque

@@ -22,6 +22,7 @@ from handspring.engine.model import (
     FRICTION_TWO_STATE,
     Model,
     mode_size,
+    state_size,
 )
 from handspring.engine.modes import LOG_KIND_NAMES
 from handspring.engine.outputs import evaluate_samples
@@ -63,7 +64,7 @@ class Trajectory:
     """Raw output of one hybrid integration (all times in s)."""
 
     t: np.ndarray  # (n,) output sample times (up to the end of the run)
-    y: np.ndarray  # (n, 2·nfree) states
+    y: np.ndarray  # (n, 2·nfree + n_aux) states
     mode: np.ndarray  # (n, n_mode) modes
     switches: list  # dicts: time, kind, index, from, to, value
     t_final: float
@@ -140,8 +141,8 @@ def prepare_inputs(model: Model, y0, mode0, t0: float, t_end: float, options, t_
     options.validate()
     y0 = np.ascontiguousarray(y0, float)
     mode0 = np.ascontiguousarray(mode0, np.int64)
-    if y0.shape != (2 * model.n_free,) or not np.all(np.isfinite(y0)):
-        raise InputError("<initial state>", "y0", f"expected {2 * model.n_free} finite values")
+    if y0.shape != (state_size(model),) or not np.all(np.isfinite(y0)):
+        raise InputError("<initial state>", "y0", f"expected {state_size(model)} finite values")
     if mode0.shape != (mode_size(model),):
         raise InputError("<initial state>", "mode0", f"expected {mode_size(model)} values")
     if t_out is None:
@@ -217,6 +218,9 @@ class Histories:
     com: np.ndarray  # (n, 4): x, y, vx, vy of the group
     reactions: np.ndarray  # (n, n_frame, 3): force x, y (N) and moment (N·m) each joint transmits
     angular_momentum: np.ndarray  # (n,) about the group CoM
+    frame_angle: np.ndarray  # (n, n_frame) world angle of every frame (rad)
+    actuator: np.ndarray  # (n, n_actuator, 5) net torque (N·m), extensor and flexor torques (N·m, one
+    #                       generator), contractile velocities (°/s); see engine.data.Data.actuator
     mode: np.ndarray
 
 
@@ -229,12 +233,13 @@ def evaluate(model: Model, t, y, mode, group_frames) -> Histories:
     z = np.zeros
     out = dict(q=z((n, nf)), qd=z((n, nf)), qdd=z((n, nf)), tau=z((n, nf)), gap=z((n, nc)), s=z((n, nc)), vn=z((n, nc)),
                vt=z((n, nc)), fn=z((n, nc)), ft=z((n, nc)), friction_vt=z((n, nr)), friction_hold=z((n, nr)),
-               com=z((n, 4)), angular_momentum=z(n), reactions=z((n, nf, 3)))
+               com=z((n, 4)), angular_momentum=z(n), reactions=z((n, nf, 3)), frame_angle=z((n, nf)),
+               actuator=z((n, model.n_actuator, 5)))
     data = make_data(model)
     status = evaluate_samples(model, data, t, y, mode, n, np.asarray(group_frames, np.int64), out["q"], out["qd"],
                               out["qdd"], out["tau"], out["gap"], out["s"], out["vn"], out["vt"], out["fn"], out["ft"],
                               out["friction_vt"], out["friction_hold"], out["com"], out["angular_momentum"],
-                              out["reactions"])
+                              out["reactions"], out["frame_angle"], out["actuator"])
     if status != 0:
         raise SimulationError(float(t[0]) if n else 0.0, f"output evaluation failed with status {status}")
     return Histories(t=t, mode=mode, **out)

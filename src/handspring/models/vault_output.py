@@ -8,11 +8,11 @@ columns as arrays plus a ``meta`` string. See docs/output-format.md.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from handspring.history_files import write_columns
 from handspring.models.vault import STATE_LABEL
 
 ANGULAR = {"table_angle", "hand_angle", "knuckle", "wrist", "shoulder", "trunk_flexion", "hip", "knee"}
@@ -66,20 +66,4 @@ def _meta(result) -> dict:
 
 def save_histories(result, path: str | Path, overwrite: bool = False) -> Path:
     """Write the histories as CSV (default) or NPZ (by suffix)."""
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise FileExistsError(f"{path} exists; use --force to overwrite")
-    cols = history_columns(result)
-    meta = _meta(result)
-    if path.suffix == ".npz":
-        np.savez_compressed(path, meta=json.dumps(meta), **cols)
-        return path
-    names = list(cols)
-    data = np.column_stack([cols[n] for n in names])
-    header = "\n".join(f"{k}: {json.dumps(v)}" for k, v in meta.items())
-    np.savetxt(path, data, delimiter=",", header=header + "\n" + ",".join(names), comments="# ", fmt="%.9g")
-    # the last header line is the column row: strip its comment marker
-    text = path.read_text().splitlines()
-    text[len(meta)] = text[len(meta)][2:]
-    path.write_text("\n".join(text) + "\n")
-    return path
+    return write_columns(path, history_columns(result), _meta(result), overwrite)

@@ -42,6 +42,7 @@ class ModelIndex:
     springs: tuple[str, ...]
     point_springs: tuple[str, ...] = ()
     actuators: tuple[str, ...] = ()
+    aux: tuple[str, ...] = ()  # auxiliary states after [q_free, q̇_free], e.g. "knee.extensor_ce"
 
     def coord(self, name: str) -> int:
         return self.coordinates.index(name)
@@ -244,6 +245,8 @@ def compile_model(spec: ModelSpec) -> tuple[m.Model, ModelIndex]:
         springs=tuple(s.name for s in spec.springs),
         point_springs=tuple(s.name for s in spec.point_springs),
         actuators=tuple(a.name for a in spec.actuators),
+        aux=tuple(f"{a.name}.{side}_ce" for a in spec.actuators if a.series_elastic is not None
+                  for side in ("extensor", "flexor")),
     )
     return model, index
 
@@ -288,6 +291,7 @@ def _pack_actuators(src, actuators: list[TorqueActuator], names, free_index):
     from handspring.actuators.torque_generator import validate_parameters
 
     rows_i, rows_f = [], []
+    n_aux = 0
     for a in actuators:
         field = f"actuators.{a.name}"
         if a.coordinate not in names:
@@ -311,12 +315,30 @@ def _pack_actuators(src, actuators: list[TorqueActuator], names, free_index):
             if not (0 <= p[0] <= 1 and 0 <= p[2] <= 1):
                 raise InputError(src, f"{field}.{which}", "activation levels must lie in [0, 1]")
             acts.append(p)
-        rows_i.append((k, m.ACTUATOR_TORQUE_GENERATORS))
-        rows_f.append(np.concatenate([[a.angle_offset_deg, a.sign, a.multiplier], ext, flex, acts[0], acts[1]]))
+        kind, aux_adr, sec = m.ACTUATOR_TORQUE_GENERATORS, -1, np.zeros(8)
+        if a.series_elastic is not None:
+            kind, aux_adr, n_aux = m.ACTUATOR_SERIES_ELASTIC, n_aux, n_aux + 2
+            sec = _series_elastic_columns(src, f"{field}.series_elastic", a.series_elastic, ext, flex)
+        rows_i.append((k, kind, aux_adr))
+        rows_f.append(np.concatenate([[a.angle_offset_deg, a.sign, a.multiplier], ext, flex, acts[0], acts[1], sec]))
     return dict(
-        actuator_i=np.array(rows_i, np.int64).reshape(-1, 2),
+        actuator_i=np.array(rows_i, np.int64).reshape(-1, 3),
         actuator_f=np.array(rows_f, float).reshape(-1, m.ACTUATOR_F_COLUMNS),
+        n_aux=n_aux,
     )
+
+
+def _series_elastic_columns(src, field, stiffness, ext, flex):
+    """SEC stiffnesses, eccentric plateaus and lengthening floors (ACT_SEC_STIFFNESS onwards)."""
+    from handspring.actuators.series_elastic import plateau
+    from handspring.actuators.torque_generator import TG_WMAX
+
+    k = np.asarray(stiffness, float)
+    if k.shape != (2,) or not np.all(np.isfinite(k)) or np.any(k <= 0):
+        raise InputError(src, field, f"expected two positive stiffnesses (extensor, flexor) in N·m/rad, got {stiffness!r}")
+    floors = (-ext[TG_WMAX], -flex[TG_WMAX])  # (choice) see actuators.series_elastic
+    return np.array([k[0], k[1], *plateau(ext, floors[0]), *plateau(flex, floors[1]), *floors])
+
 
 
 def _pack_contacts(src, spec, frame_of):

@@ -134,6 +134,12 @@ class TorqueActuator:
     The joint angle is θ = angle_offset_deg + sign·q (degrees); the net
     torque, positive extending, is multiplied by ``multiplier`` (e.g. 2 for
     both legs) and acts on the coordinate as sign × torque.
+
+    ``series_elastic`` = (k_extensor, k_flexor) in N·m/rad (one generator,
+    before the multiplier) puts each generator in series with an elastic
+    component; the two contractile angles become states, initialised by
+    :func:`handspring.models.landing.initial_contractile_angles` or given in
+    y0 (see :mod:`handspring.forces.joint_actuators`).
     """
 
     name: str
@@ -145,6 +151,7 @@ class TorqueActuator:
     angle_offset_deg: float = 180.0
     sign: float = 1.0
     multiplier: float = 1.0
+    series_elastic: tuple | None = None
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,165 @@
+"""A torque generator in series with an elastic component (landing Models Two and Three).
+
+The contractile element (CE) is massless, so the torque in the series elastic
+component (SEC) equals the CE torque at every instant::
+
+    T_sec = k·δ = a(t)·T_angle(θ_ce)·F̃(ω_ce)      (δ >= 0: an SEC only pulls)
+
+with F(ω) = torque_velocity(ω)·differential_activation(ω) (see
+:mod:`handspring.actuators.torque_generator`). The CE angle θ_ce is a state;
+its rate follows by solving that equation for the CE shortening velocity
+ω_ce, which needs F to decrease strictly with ω. For the published
+parameters it does not: the differential-activation sigmoid makes a local
+maximum F_peak at ω_peak (slightly eccentric), then a dip, then a slow rise
+towards a_min·T_max. Solved as published, the CE velocity jumps between
+branches and the simulation chatters (measured: 12 700 steps, 24 000
+rejected, for one 100 ms landing).
+
+**(choice)** eccentric plateau: below ω_peak the solver uses
+F̃(ω) = max(F(ω), F_peak + s·(ω_peak - ω)), the published function or a line
+rising from the peak with slope s, whichever is larger; F̃ = F elsewhere.
+F̃ is continuous and strictly decreasing. s = 0.1 × the eccentric slope at
+ω = 0 (k times the concentric slope T0·(ω_max + ω_c)/(ω_max·ω_c)). The CE
+lengthening speed is clamped at ω_floor = -ω_max. Both are documented in
+docs/models/landing.md. Units as the generator's: θ in degrees, ω in °/s,
+torque in N·m.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from handspring.actuators.torque_generator import (
+    TG_AMIN,
+    TG_K,
+    TG_M,
+    TG_TMAX,
+    TG_W1,
+    TG_WC,
+    TG_WMAX,
+    differential_activation,
+    torque_angle,
+    torque_velocity,
+)
+from handspring.engine.jit import kernel
+
+NO_BRANCH = -1.0e30  # ω_peak = NO_BRANCH: F decreases monotonically above ω_floor
+
+
+@kernel(inline=True)
+def velocity_factor(omega, p):
+    """F(ω) and dF/dω (N·m and N·m per °/s) at ω (°/s)."""
+    t0 = p[0]
+    tc = t0 * p[TG_WC] / p[TG_WMAX]
+    if omega >= 0.0:
+        c = tc * (p[TG_WMAX] + p[TG_WC])
+        den = p[TG_WC] + omega
+        tv, dtv = c / den - tc, -c / (den * den)
+    else:
+        we = (p[TG_TMAX] - t0) * p[TG_WMAX] * p[TG_WC] / (p[TG_K] * t0 * (p[TG_WMAX] + p[TG_WC]))
+        e = -(p[TG_TMAX] - t0) * we
+        den = we - omega
+        tv, dtv = e / den + p[TG_TMAX], e / (den * den)
+    ex = np.exp(-(omega - p[TG_W1]) / p[TG_M])
+    s = p[TG_AMIN] + (1.0 - p[TG_AMIN]) / (1.0 + ex)
+    ds = (1.0 - p[TG_AMIN]) * ex / (p[TG_M] * (1.0 + ex) * (1.0 + ex))
+    return tv * s, dtv * s + tv * ds
+
+
+@kernel(inline=True)
+def stable_velocity_factor(omega, p, omega_peak, f_peak, slope):
+    """F̃(ω) and dF̃/dω (see the module docstring)."""
+    f, df = velocity_factor(omega, p)
+    if omega >= omega_peak:
+        return f, df
+    line = f_peak + slope * (omega_peak - omega)
+    if line > f:
+        return line, -slope
+    return f, df
+
+
+@kernel
+def stable_torque(theta, omega, p, omega_peak, slope):
+    """Maximum torque T_angle(θ)·F̃(ω) (N·m) the SEC solver works with, θ in °, ω in °/s."""
+    f_peak = velocity_factor(omega_peak, p)[0] if omega_peak > NO_BRANCH else 0.0
+    return torque_angle(theta, p) * stable_velocity_factor(omega, p, omega_peak, f_peak, slope)[0]
+
+
+@kernel
+def contractile_velocity(torque, activation, theta_ce, p, omega_peak, slope, omega_floor, guess):
+    """CE shortening velocity (°/s) at which the generator (row p, activation
+    a, CE angle θ_ce in degrees) delivers ``torque`` (N·m, >= 0).
+
+    ``omega_peak`` and ``slope`` come from :func:`plateau`. ``guess`` (°/s)
+    only seeds Newton's method; the answer does not depend on it.
+    """
+    w_max = p[TG_WMAX]
+    if torque <= 0.0:
+        return w_max
+    capacity = activation * torque_angle(theta_ce, p)
+    if capacity <= 1e-300:
+        return omega_floor
+    ratio = torque / capacity
+    lo, hi = omega_floor, w_max
+    f_peak = 0.0
+    if omega_peak > NO_BRANCH:
+        f_peak, _ = velocity_factor(omega_peak, p)
+        if ratio <= f_peak:
+            lo = omega_peak
+        else:
+            hi = omega_peak
+            lo = max(omega_floor, omega_peak - (ratio - f_peak) / slope)
+    f_lo, _ = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
+    if f_lo <= ratio:
+        return lo  # at the floor: the CE cannot hold the SEC torque even lengthening fast
+    w = min(max(guess, lo), hi)
+    for _ in range(60):  # Newton kept inside a shrinking bracket; bisection when a step leaves it
+        f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
+        g = f - ratio
+        if g > 0.0:
+            lo = w
+        else:
+            hi = w
+        w_new = w - g / df if df < 0.0 else 0.5 * (lo + hi)
+        if not (lo < w_new < hi):
+            w_new = 0.5 * (lo + hi)
+        if abs(w_new - w) <= 1e-10 * (1.0 + abs(w)):
+            return w_new
+        w = w_new
+    return w
+
+
+def velocity_factor_array(omega, p) -> np.ndarray:
+    """F(ω) over an array of ω (°/s); for tests and plots."""
+    return np.array([torque_velocity(w, p) * differential_activation(w, p) for w in np.ravel(omega)])
+
+
+PLATEAU_SLOPE_FRACTION = 0.1  # s as a fraction of the eccentric slope at ω = 0 (choice)
+
+
+def plateau(p, omega_floor: float) -> tuple[float, float]:
+    """(ω_peak, s) of generator row p: the highest ω above ω_floor where F has a
+    local maximum (NO_BRANCH if F decreases monotonically on [ω_floor, ω_max]),
+    located to 1e-9 °/s, and the plateau slope s (N·m per °/s).
+
+    Computed once per distinct row (models are rebuilt often during a fit).
+    """
+    return _plateau(tuple(float(v) for v in p), float(omega_floor))
+
+
+@functools.lru_cache(maxsize=256)
+def _plateau(row: tuple, omega_floor: float) -> tuple[float, float]:
+    from scipy.optimize import brentq
+
+    p = np.asarray(row, float)
+    concentric_slope = p[0] * (p[TG_WMAX] + p[TG_WC]) / (p[TG_WMAX] * p[TG_WC])
+    slope = PLATEAU_SLOPE_FRACTION * p[TG_K] * concentric_slope
+    grid = np.linspace(omega_floor, p[TG_WMAX], 20001)
+    rising = np.array([velocity_factor(w, p)[1] for w in grid]) > 0.0
+    if not rising.any():
+        return NO_BRANCH, slope
+    last = np.flatnonzero(rising)[-1]
+    peak = brentq(lambda w: velocity_factor(w, p)[1], grid[last], grid[last + 1], xtol=1e-9)
+    return float(peak), float(slope)

@@ -1,0 +1,72 @@
+"""Landing figures after the paper's Figures 4–6: ground reaction forces,
+joint and trunk angles, joint reaction forces (plus mid-bone bending moments)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+JOINT_COLOURS = {"ankle": "#1b9e77", "knee": "#d95f02", "hip": "#7570b3", "shoulder": "#e7298a"}
+MODEL_STYLES = {1: "-", 2: "--", 3: ":"}
+
+
+def plot_landing(results, path: str | Path, measured=None, origin: str | None = None) -> Path:
+    """Write a six-panel landing figure for one or more :class:`LandingResult`.
+
+    ``measured``: optional dict with ``time`` (s) and any of ``vgrf``,
+    ``hgrf`` (N), ``<joint>_angle``, ``trunk_angle`` (deg), drawn in grey.
+    ``origin`` describes the data (e.g. "GENERATED demonstration landing");
+    it goes into the title.
+    """
+    results = list(results) if isinstance(results, (list, tuple)) else [results]
+    fig, axes = plt.subplots(3, 2, figsize=(10, 9.5), sharex=True, constrained_layout=True)
+    (ax_v, ax_h), (ax_j, ax_t), (ax_r, ax_b) = axes
+    for r in results:
+        t = r.t * 1e3
+        ls = MODEL_STYLES.get(r.model_number, "-")
+        label = f"Model {r.model_number}"
+        ax_v.plot(t, r.vgrf, "k", ls=ls, label=label)
+        ax_h.plot(t, r.hgrf, "k", ls=ls, label=label)
+        for joint in ("ankle", "knee", "hip", "shoulder"):
+            ax_j.plot(t, r.angles[joint], color=JOINT_COLOURS[joint], ls=ls,
+                      label=joint if r is results[0] else None)
+            if joint != "shoulder" or r.model_number != 3:
+                ax_r.plot(t, r.jrf[joint] / 1e3, color=JOINT_COLOURS[joint], ls=ls,
+                          label=joint if r is results[0] else None)
+        ax_t.plot(t, r.angles["trunk"], "k", ls=ls, label=label)
+        ax_b.plot(t, r.bending_moment["thigh"], color="#7570b3", ls=ls, label="thigh" if r is results[0] else None)
+        ax_b.plot(t, r.bending_moment["shank"], color="#1b9e77", ls=ls, label="shank" if r is results[0] else None)
+    if measured is not None:
+        mt = measured["time"] * 1e3
+        grey = dict(color="0.55", lw=2.2, alpha=0.7, zorder=0)
+        if "vgrf" in measured:
+            ax_v.plot(mt, measured["vgrf"], label="trial", **grey)
+        if "hgrf" in measured:
+            ax_h.plot(mt, measured["hgrf"], label="trial", **grey)
+        for joint in ("ankle", "knee", "hip", "shoulder"):
+            if f"{joint}_angle" in measured:
+                ax_j.plot(mt, measured[f"{joint}_angle"], **grey)
+        if "trunk_angle" in measured:
+            ax_t.plot(mt, measured["trunk_angle"], label="trial", **grey)
+    ax_v.set_ylabel("VGRF (N)")
+    ax_h.set_ylabel("HGRF (N, + direction of travel)")
+    ax_j.set_ylabel("joint angle (°, 180 straight)")
+    ax_t.set_ylabel("trunk angle from vertical (°)")
+    ax_r.set_ylabel("joint reaction force (kN)\nModel 3: bone-on-bone")
+    ax_b.set_ylabel("mid-bone bending moment (N·m)")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    for ax in axes[-1]:
+        ax.set_xlabel("time from touchdown (ms)")
+    vault = results[0].vault
+    origin = origin or results[0].data_origin
+    fig.suptitle(f"Landing after a {vault}-rotating vault ({origin})", fontsize=10)
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
