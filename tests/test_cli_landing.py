@@ -81,3 +81,17 @@ def test_bad_activation_file_names_file_and_field(tmp_path):
     path.write_text(text.replace("[knee.extensor]", "[knee.extensr]"))
     res = runner.invoke(app, ["simulate", "landing", "--activations", str(path)])
     assert res.exit_code == 2 and "knee.extensr" in res.output
+
+
+def test_trial_comparison_adds_the_score():
+    res = runner.invoke(app, ["simulate", "landing", "--model", "3", "--trial", "demo:landing-FR", "--json"])
+    assert res.exit_code == 0, res.output
+    s = json.loads(res.output)
+    c = s["comparison"]
+    assert s["vault"] == "forward" and c["trial"] == "landing-FR" and c["trial_origin"] == "generated"
+    assert c["score"] == pytest.approx((c["vgrf"] + c["hgrf"] + c["joint_angles"] + c["trunk"]) / 4)
+    assert set(c["joints"]) == {"ankle", "knee", "hip", "shoulder"}
+    res = runner.invoke(app, ["simulate", "landing", "--trial", "demo:landing-FR"])
+    assert res.exit_code == 0 and "GENERATED" in res.output
+    res = runner.invoke(app, ["simulate", "landing", "--trial", "demo:landing-FR", "--vault", "backward"])
+    assert res.exit_code == 2 and "contradicts" in res.output

@@ -23,11 +23,11 @@ def bundled(name: str) -> Path:
 
 
 def test_demo_set():
-    """Exactly the three demos vault-L1..L3 are bundled and generated."""
+    """Exactly the three demos vault-L1..L3 are bundled and generated (besides the landing demos)."""
     assert tuple(DEMOS) == NAMES
     root = bundled(NAMES[0]).parent
-    assert sorted(p.name for p in root.iterdir() if p.suffix in (".toml", ".csv")) == sorted(
-        f"{n}{s}" for n in NAMES for s in (".toml", ".csv"))
+    assert sorted(p.name for p in root.iterdir() if p.suffix in (".toml", ".csv") and p.name.startswith("vault-")) \
+        == sorted(f"{n}{s}" for n in NAMES for s in (".toml", ".csv"))
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -147,6 +147,15 @@ def _print_landing(result) -> None:
     for bone, v in s["peak_bending_moment"].items():
         t.add_row(f"mid-{bone} bending moment (N·m)", f"{v:.1f}")
     console.print(t)
+    if "comparison" in s:
+        c = s["comparison"]
+        note = " [bold yellow](GENERATED demonstration data)[/]" if c["trial_origin"] == "generated" else ""
+        sc = Table(title=f"score against {c['trial']}", show_header=True)
+        for col in ("VGRF %", "HGRF %", "joint angles %", "trunk °", "overall %"):
+            sc.add_column(col, justify="right")
+        sc.add_row(*(f"{c[k]:.1f}" for k in ("vgrf", "hgrf", "joint_angles", "trunk", "score")))
+        console.print(sc)
+        console.print(f"trial {c['trial']}{note}")
     console.print(f"{len(result.switches)} switches, {result.n_steps} steps, {result.n_rhs} RHS evaluations, "
                   f"{result.wall_time_s * 1e3:.2f} ms")
 
@@ -154,7 +163,10 @@ def _print_landing(result) -> None:
 @simulate_app.command("landing")
 def simulate_landing_cmd(
     model: int = typer.Option(1, help="1 torque generators | 2 with series elastic components | 3 lumped muscles"),
-    vault: str = typer.Option("backward", help="backward | forward (Table A7 touchdown, Table A8 activations)"),
+    vault: str | None = typer.Option(None, help="backward | forward (Table A7 touchdown, Table A8 activations); "
+                                     "default: the --trial's vault, else backward"),
+    trial: str | None = typer.Option(None, help="landing trial to compare with (TOML file or demo:landing-BR, "
+                                     "demo:landing-FR): adds the score to the output and the trial to the figure"),
     activations: Path | None = typer.Option(None, help="activation TOML file (default: Table A8)"),
     params: Path | None = typer.Option(None, help="landing parameter TOML file (default: Tables A1-A8)"),
     json_out: bool = typer.Option(False, "--json", help="print one JSON object instead of tables"),
@@ -170,9 +182,15 @@ def simulate_landing_cmd(
         from handspring.models.landing import landing_options, simulate_landing
         from handspring.models.landing_activations import load_activations
         from handspring.models.landing_parameters import default_landing_parameters, load_landing_parameters
+        from handspring.models.landing_score import landing_components
+        from handspring.trials.landing_trial import load_landing_trial, resolve_landing_trial
 
         if model not in (1, 2, 3):
             raise InputError("<command line>", "--model", f"must be 1, 2 or 3, got {model}")
+        measured = load_landing_trial(resolve_landing_trial(trial)) if trial else None
+        if measured is not None and vault is not None and vault != measured.vault:
+            raise InputError("<command line>", "--vault", f"{vault} contradicts the trial's vault ({measured.vault})")
+        vault = vault or (measured.vault if measured else "backward")
         if vault not in ("backward", "forward"):
             raise InputError("<command line>", "--vault", f"must be backward or forward, got {vault!r}")
         options = _command_line_options(landing_options, rtol=rtol, atol=atol, method=method)
@@ -180,6 +198,9 @@ def simulate_landing_cmd(
         p = load_landing_parameters(params) if params else default_landing_parameters()
         acts = load_activations(activations, p) if activations else None
         result = simulate_landing(p, vault, model, acts, options)
+        if measured is not None:
+            result.comparison = {"trial": measured.name, "trial_origin": measured.origin,
+                                 **landing_components(result, measured)}
     except InputError as exc:
         _fail(exc, 2)
     except SimulationError as exc:
@@ -191,7 +212,16 @@ def simulate_landing_cmd(
     if plot is not None:
         from handspring.viz.landing_plots import plot_landing
 
-        plot_landing(result, plot)
+        trial_series = None
+        if measured is not None:
+            trial_series = {"time": measured.force_time, "vgrf": measured.vgrf, "hgrf": measured.hgrf}
+            trial_series.update({f"{a}_angle": measured.angles[a] for a in ("ankle", "knee", "hip", "shoulder")})
+            trial_series["trunk_angle"] = measured.angles["trunk"]
+            trial_series["angle_time"] = measured.kinematics_time
+        origin = None if measured is None else (
+            f"trial {measured.name}: GENERATED demonstration data" if measured.origin == "generated"
+            else f"trial {measured.name}: recorded data")
+        plot_landing(result, plot, trial_series, origin)
     _report(result, _print_landing, json_out, plot, save)
 
 

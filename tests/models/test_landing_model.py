@@ -73,7 +73,7 @@ def test_touchdown_state_reproduces_table_a7(vault):
                                      ("trunk_head", "upper_arm", "lower_arm_hand", "thigh", "shank", "upper_foot",
                                       "lower_foot")), rel=1e-12)
     trunk = np.degrees(data.frame[s.index.frames["trunk"], 0])
-    assert d * (90.0 - trunk) == pytest.approx(ic.trunk_deg, abs=1e-9)
+    assert trunk - 90.0 == pytest.approx(ic.trunk_deg, abs=1e-9)  # from the vertical, positive leaning back
     contact_kinematics(s.model, data)
     gaps = data.contact[:, CT_GAP]
     first = int(np.argmax(s.mode0[: s.model.n_contact]))

@@ -34,6 +34,7 @@ class Data(NamedTuple):
     gen: np.ndarray  # (11, nf) generalised quantities: q, q̇, q̈ (SI, rad), bias, forces per source,
     #                  total force, solve scratch, actuator forces
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
+    ancestor_cols: np.ndarray  # (nf,) int scratch: Jacobian columns of one frame's ancestors
     frame: np.ndarray  # (nf, 14) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
     #                    origin velocity x, y (m/s), α and origin acceleration x, y from the
     #                    accelerations without a column plus velocity products, and the
@@ -59,7 +60,7 @@ def make_data(model: Model) -> Data:
     frame = np.zeros((nf, 14))
     frame[:, FR_COS] = 1.0
     return Data(
-        gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), frame=frame,
+        gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), ancestor_cols=np.zeros(nf, np.int64), frame=frame,
         frame_jac=np.zeros((nf, 3, nf)), point_jac=np.zeros((3, nf)), mats=np.zeros((2, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),

@@ -243,9 +243,10 @@ def mass_matrix_and_bias(model, data, ncol):
         qg[i] = 0.0
         for j in range(ncol):
             mass[i, j] = 0.0
-    jc = data.point_jac
     jac = data.frame_jac
     fr = data.frame
+    jc = data.point_jac  # scratch: the CoM Jacobian of the current body, compacted to its ancestors' columns
+    cols = data.ancestor_cols
     for k in range(model.n_frame):
         m = model.frame_f[k, FRAME_MASS]
         inertia = model.frame_f[k, FRAME_INERTIA]
@@ -256,21 +257,26 @@ def mass_matrix_and_bias(model, data, ncol):
         al = fr[k, FR_ALPHA]
         acx = fr[k, FR_AX] - al * ry - om * om * rx
         acy = fr[k, FR_AY] + al * rx - om * om * ry
-        for j in range(ncol):
-            jw = jac[k, 2, j]
-            jc[0, j] = jac[k, 0, j] - ry * jw
-            jc[1, j] = jac[k, 1, j] + rx * jw
-            jc[2, j] = jw
-        for i in range(ncol):
-            a0 = jc[0, i]
-            a1 = jc[1, i]
-            a2 = jc[2, i]
-            if a0 == 0.0 and a1 == 0.0 and a2 == 0.0:
-                continue
+        # only the coordinates of frame k's ancestors move it (columns ascend from the root)
+        na = 0
+        for a in range(model.frame_depth[k]):
+            col = data.colmap[model.frame_ancestors[k, a]]
+            if 0 <= col < ncol:
+                jw = jac[k, 2, col]
+                cols[na] = col
+                jc[0, na] = jac[k, 0, col] - ry * jw
+                jc[1, na] = jac[k, 1, col] + rx * jw
+                jc[2, na] = jw
+                na += 1
+        for ia in range(na):
+            i = cols[ia]
+            a0 = jc[0, ia]
+            a1 = jc[1, ia]
+            a2 = jc[2, ia]
             bias[i] += m * (a0 * acx + a1 * acy) + inertia * a2 * al
             qg[i] += m * (a0 * gx + a1 * gy)
-            for j in range(i + 1):
-                mass[i, j] += m * (a0 * jc[0, j] + a1 * jc[1, j]) + inertia * a2 * jc[2, j]
+            for ja in range(ia + 1):
+                mass[i, cols[ja]] += m * (a0 * jc[0, ja] + a1 * jc[1, ja]) + inertia * a2 * jc[2, ja]
     for i in range(ncol):
         for j in range(i):
             mass[j, i] = mass[i, j]

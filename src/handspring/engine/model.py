@@ -115,6 +115,9 @@ class Model(NamedTuple):
     #                       prismatic axis x, y (parent frame); mass (kg); CoM x, y (m, own frame);
     #                       inertia (kg·m² about the CoM); driver constant value
     free_coord: np.ndarray  # (nfree,) int, coordinate of each free column
+    frame_ancestors: np.ndarray  # (nf, max depth) int: frames from the root down to k (k last), -1 padded;
+    #                              only their coordinates move frame k (Jacobian sparsity)
+    frame_depth: np.ndarray  # (nf,) int: number of valid entries in frame_ancestors[k]
 
     driver_i: np.ndarray  # (nf, 5) int: DRIVER_* type, source coordinate, break adr, coef adr, pieces
     driver_order: np.ndarray  # (n_prescribed,) int, evaluation order

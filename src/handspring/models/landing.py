@@ -216,7 +216,7 @@ def touchdown_state(model, index, frames, params: LandingParameters, vault: str)
     equilibrium with their generators."""
     ic = params.initial(vault)
     d = travel_sign(vault)
-    phi = segment_directions(ic, lean_deg=d * ic.trunk_deg)
+    phi = segment_directions(ic, lean_deg=-ic.trunk_deg)
     n = model.n_free
     col = {name: index.free_column(name) for name in index.free}
     y = np.zeros(state_size(model))
@@ -313,7 +313,7 @@ class LandingResult:
     t: np.ndarray  # s from touchdown
     vgrf: np.ndarray  # N, force plate, upward positive
     hgrf: np.ndarray  # N, force plate, positive in the direction of travel
-    angles: dict  # joint -> degrees (180 straight); "trunk": degrees from vertical, positive forward lean
+    angles: dict  # joint -> degrees (180 straight); "trunk": degrees from vertical, positive leaning back
     jrf: dict  # joint -> (n,) resultant joint reaction force, N (Model 3: bone-on-bone at ankle, knee, hip)
     bending_moment: dict  # "thigh"/"shank" -> (n,) mid-bone bending moment, N·m
     joint_torque: dict  # joint -> (n,) net torque, N·m, positive extending
@@ -324,6 +324,7 @@ class LandingResult:
     histories: Histories = field(repr=False)
     index: object = field(default=None, repr=False)
     data_origin: str = "simulated (model only; no recorded data)"
+    comparison: dict | None = None  # score against a trial (models.landing_score), when one was given
 
     def summary(self) -> dict:
         """JSON-ready peaks (``handspring simulate landing --json``)."""
@@ -338,6 +339,7 @@ class LandingResult:
             "jrf_kind": "bone-on-bone (muscle forces included)" if self.model_number == 3 else "net joint reaction",
             "n_steps": self.n_steps, "n_rhs": self.n_rhs, "wall_time_s": self.wall_time_s,
             "switches": self.switches, "data_origin": self.data_origin,
+            **({"comparison": self.comparison} if self.comparison else {}),
         }
 
 
@@ -378,7 +380,7 @@ def landing_result(setup: LandingSetup, traj, hist: Histories) -> LandingResult:
     vgrf, hgrf = plate_forces(mat, hist.q[:, c(LAYER3_Y)], hist.qd[:, c(LAYER3_Y)], hist.q[:, c(LAYER2_X)],
                               hist.qd[:, c(LAYER2_X)])
     angles = {j: joint_angle_deg(j, hist.q[:, c(j)]) for j in ANGLE_MAP}
-    angles["trunk"] = d * (90.0 - np.degrees(hist.frame_angle[:, index.frames["trunk"]]))
+    angles["trunk"] = np.degrees(hist.frame_angle[:, index.frames["trunk"]]) - 90.0
     jrf = {}
     for joint in ("ankle", "knee", "hip", "shoulder"):
         reaction = hist.reactions[:, c(joint), :2]

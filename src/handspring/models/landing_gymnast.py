@@ -30,7 +30,12 @@ and each angle grows as the joint extends:
 * MP θ_MP = φ_foot + 180 - φ_toes;  elbow θ_E = 180 - (φ_forearm - φ_arm);
 * shoulder θ_S = φ_arm - φ_trunk + 180: 0 with the arm along the trunk
   pointing down, positive raising it in front **(choice)**, 180 overhead;
-* trunk angle λ from the vertical, positive leaning forward: φ_trunk = 90 - λ.
+* trunk angle from the vertical, positive leaning back: φ_trunk = 90 + trunk
+  angle **(choice)**: Table A7's -51.5° (backward vault) is then a 51.5°
+  forward lean over the hips flexed to 130°, and its 19.6° (forward vault)
+  a slight backward lean; the other sign would put the forward vault's feet
+  almost vertical (foot 70° below horizontal) and its CoM 0.3 m ahead of
+  the toes.
 """
 
 from __future__ import annotations
@@ -158,7 +163,8 @@ def add_gymnast(spec: ModelSpec, params, surface_body: str, geometry: LandingGeo
 
 
 def segment_directions(ic, lean_deg: float) -> dict:
-    """World directions φ (deg) of every link from Table A7 angles and the forward lean (deg)."""
+    """World directions φ (deg) of every link from Table A7 angles and the forward lean
+    (deg, = -trunk angle)."""
     trunk = 90.0 - lean_deg
     thigh = trunk - ic.hip_deg
     shank = thigh + ic.knee_deg - 180.0

@@ -230,11 +230,21 @@ def compile_model(spec: ModelSpec) -> tuple[m.Model, ModelIndex]:
         float,
     ).reshape(n, 10)
     frame_i = np.stack([parent, np.array([f.kind for f in frames], np.int64), free_index], axis=1)
+    chains = []
+    for k in range(n):
+        chain = [k]
+        while parent[chain[-1]] >= 0:
+            chain.append(int(parent[chain[-1]]))
+        chains.append(chain[::-1])
+    depth = np.array([len(c) for c in chains], np.int64)
+    ancestors = np.full((n, max(depth.max(initial=1), 1)), -1, np.int64)
+    for k, chain in enumerate(chains):
+        ancestors[k, : len(chain)] = chain
     model = m.Model(
         n_frame=n, n_free=len(free), n_contact=len(contact_names), n_friction=len(spec.frictions),
         n_spring=len(spec.springs), n_point_spring=len(spec.point_springs), n_actuator=len(spec.actuators), gravity=np.array(spec.gravity, float),
         frame_i=np.ascontiguousarray(frame_i, np.int64), frame_f=frame_f,
-        free_coord=np.array(free, np.int64), **drv, **springs, **contacts, **frictions,
+        free_coord=np.array(free, np.int64), frame_ancestors=ancestors, frame_depth=depth, **drv, **springs, **contacts, **frictions,
     )
     index = ModelIndex(
         coordinates=tuple(names),

@@ -565,7 +565,7 @@ def resolve_trial(spec: str) -> Path:
         name = spec.removeprefix("demo:")
         root = importlib.resources.files("handspring") / "data" / "trials"
         names = sorted(p.name[:-5] for p in root.iterdir()
-                       if p.name.endswith(".toml")) if root.is_dir() else []
+                       if p.name.endswith(".toml") and not p.name.startswith("landing-")) if root.is_dir() else []
         if name not in names:
             raise InputError(spec, "demo", f"unknown demo trial {name!r}; available: "
                                            f"{', '.join(names) or 'none bundled'}")

@@ -17,8 +17,9 @@ MODEL_STYLES = {1: "-", 2: "--", 3: ":"}
 def plot_landing(results, path: str | Path, measured=None, origin: str | None = None) -> Path:
     """Write a six-panel landing figure for one or more :class:`LandingResult`.
 
-    ``measured``: optional dict with ``time`` (s) and any of ``vgrf``,
-    ``hgrf`` (N), ``<joint>_angle``, ``trunk_angle`` (deg), drawn in grey.
+    ``measured``: optional dict with ``time`` (s, forces), ``angle_time``
+    (s, angles; default ``time``) and any of ``vgrf``, ``hgrf`` (N),
+    ``<joint>_angle``, ``trunk_angle`` (deg), drawn in grey.
     ``origin`` describes the data (e.g. "GENERATED demonstration landing");
     it goes into the title.
     """
@@ -42,6 +43,7 @@ def plot_landing(results, path: str | Path, measured=None, origin: str | None = 
         ax_b.plot(t, r.bending_moment["shank"], color="#1b9e77", ls=ls, label="shank" if r is results[0] else None)
     if measured is not None:
         mt = measured["time"] * 1e3
+        at = measured.get("angle_time", measured["time"]) * 1e3
         grey = dict(color="0.55", lw=2.2, alpha=0.7, zorder=0)
         if "vgrf" in measured:
             ax_v.plot(mt, measured["vgrf"], label="trial", **grey)
@@ -49,13 +51,13 @@ def plot_landing(results, path: str | Path, measured=None, origin: str | None = 
             ax_h.plot(mt, measured["hgrf"], label="trial", **grey)
         for joint in ("ankle", "knee", "hip", "shoulder"):
             if f"{joint}_angle" in measured:
-                ax_j.plot(mt, measured[f"{joint}_angle"], **grey)
+                ax_j.plot(at, measured[f"{joint}_angle"], **grey)
         if "trunk_angle" in measured:
-            ax_t.plot(mt, measured["trunk_angle"], label="trial", **grey)
+            ax_t.plot(at, measured["trunk_angle"], label="trial", **grey)
     ax_v.set_ylabel("VGRF (N)")
     ax_h.set_ylabel("HGRF (N, + direction of travel)")
     ax_j.set_ylabel("joint angle (°, 180 straight)")
-    ax_t.set_ylabel("trunk angle from vertical (°)")
+    ax_t.set_ylabel("trunk angle from vertical (°, + back)")
     ax_r.set_ylabel("joint reaction force (kN)\nModel 3: bone-on-bone")
     ax_b.set_ylabel("mid-bone bending moment (N·m)")
     for ax in axes.flat:
