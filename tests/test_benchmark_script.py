@@ -23,3 +23,16 @@ def test_benchmark_runs_and_backends_agree(tmp_path):
     two_state = [r for r in rows if "two-state" in json.dumps(r)]
     contact = [r["contact_time_s"] for r in two_state]
     assert len(contact) >= 3 and max(contact) - min(contact) < 1e-6, two_state
+
+
+def test_landing_benchmark_runs_and_is_accurate(tmp_path):
+    """`benchmarks/bench_landing.py --quick --repeat 1 --json` writes one row per case with
+    compiled and SciPy timings, and the compiled peaks agree with an rtol 1e-10 run to 1e-3."""
+    out = tmp_path / "bench.json"
+    subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_landing.py"), "--quick", "--repeat", "1",
+                    "--json", str(out)], check=True, capture_output=True, text=True, timeout=900)
+    cases = json.loads(out.read_text())["cases"]
+    assert [(c["vault"], c["model"]) for c in cases] == [("forward", 1), ("forward", 3)]
+    for c in cases:
+        assert c["compiled_ms"] > 0 and c["scipy_DOP853_ms"] > 0 and c["scipy_RK45_ms"] > 0
+        assert c["peak_error_vs_rtol1e-10"] < 1e-3

@@ -114,20 +114,40 @@ def contractile_velocity(torque, activation, theta_ce, p, omega_peak, slope, ome
     f_lo, _ = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
     if f_lo <= ratio:
         return lo  # at the floor: the CE cannot hold the SEC torque even lengthening fast
-    w = min(max(guess, lo), hi)
-    for _ in range(60):  # Newton kept inside a shrinking bracket; bisection when a step leaves it
-        f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
-        g = f - ratio
+    return _newton_bisect(ratio, lo, hi, guess, p, omega_peak, f_peak, slope)
+
+
+@kernel
+def _newton_bisect(ratio, lo, hi, guess, p, omega_peak, f_peak, slope):
+    """Root of F̃(ω) = ratio in [lo, hi] (F̃(lo) > ratio >= F̃(hi)), Numerical Recipes'
+    ``rtsafe``: a Newton step when it stays inside the bracket and at least halves
+    the step before last, else bisection. F̃ has kinks (ω = 0, where the slope
+    jumps by k, and ω_peak) on which plain Newton can cycle."""
+    w = guess if lo <= guess <= hi else 0.5 * (lo + hi)  # also replaces a NaN left by a failed trial step
+    step_old = hi - lo
+    step = step_old
+    f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
+    g = f - ratio
+    for _ in range(200):
+        if g == 0.0:
+            return w
         if g > 0.0:
             lo = w
         else:
             hi = w
-        w_new = w - g / df if df < 0.0 else 0.5 * (lo + hi)
-        if not (lo < w_new < hi):
-            w_new = 0.5 * (lo + hi)
-        if abs(w_new - w) <= 1e-10 * (1.0 + abs(w)):
-            return w_new
-        w = w_new
+        outside = ((w - hi) * df - g) * ((w - lo) * df - g) > 0.0
+        if df >= 0.0 or outside or abs(2.0 * g) > abs(step_old * df):
+            step_old = step
+            step = 0.5 * (hi - lo)
+            w = lo + step
+        else:
+            step_old = step
+            step = g / df
+            w = w - step
+        if abs(step) <= 1e-12 * (1.0 + abs(w)):
+            return w
+        f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
+        g = f - ratio
     return w
 
 
