@@ -7,9 +7,11 @@ bundled files byte for byte.
 
 from __future__ import annotations
 
+import re
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from handspring.trials.demo_vault import DEMOS, generate
@@ -50,18 +52,21 @@ def test_trial_files_say_generated(name):
     assert load_vault_trial(toml_path).origin == "generated"
 
 
-def test_regeneration_is_byte_identical(tmp_path):
+def test_regeneration_reproduces_the_bundled_files(tmp_path):
     """``generate(tmp_path)`` (seed 20101, truth simulation + noise) rewrites
-    all six files identically to the bundled ones, byte for byte."""
+    all six files: the same text lines, and every number equal to 1e-9
+    relative (not bitwise: a change in the engine's summation order or the
+    CPU's instructions moves the last digits)."""
     written = generate(tmp_path)
     assert [p.name for p in written] == [f"{n}.toml" for n in NAMES]
+    number = re.compile(r"-?\d+\.?\d*(?:[eE][-+]?\d+)?")
     for name in NAMES:
         for suffix in (".toml", ".csv"):
-            new = (tmp_path / f"{name}{suffix}").read_bytes()
-            old = bundled(name).with_suffix(suffix).read_bytes()
-            if new != old:
-                a, b = new.decode().splitlines(), old.decode().splitlines()
-                diff = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
-                pytest.fail(f"{name}{suffix} differs from the bundled file first at line {diff + 1}:\n"
-                            f"  regenerated: {a[diff] if diff < len(a) else '<EOF>'}\n"
-                            f"  bundled:     {b[diff] if diff < len(b) else '<EOF>'}")
+            new = (tmp_path / f"{name}{suffix}").read_text().splitlines()
+            old = bundled(name).with_suffix(suffix).read_text().splitlines()
+            assert len(new) == len(old), f"{name}{suffix}: line count"
+            for i, (a, b) in enumerate(zip(new, old)):
+                assert number.sub("#", a) == number.sub("#", b), f"{name}{suffix} line {i + 1}: {a!r} vs {b!r}"
+                x = np.array([float(v) for v in number.findall(a)])
+                y = np.array([float(v) for v in number.findall(b)])
+                np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-9, err_msg=f"{name}{suffix} line {i + 1}")

@@ -24,6 +24,10 @@ from handspring.engine.model import Model
 CT_GAP, CT_VN, CT_VT, CT_FN, CT_FT, CT_X, CT_Y, CT_TX, CT_TY, CT_S = range(10)
 # columns of Data.friction
 FRI_VT, FRI_FN_SUM, FRI_HOLD = range(3)
+# columns of Data.crba: composite inertia about the world origin (mass, first moment x, y,
+# moment of inertia) and the unit twist of the frame's coordinate (ω, origin velocity x, y)
+CR_MASS, CR_HX, CR_HY, CR_INERTIA, CR_TWIST_W, CR_TWIST_VX, CR_TWIST_VY = range(7)
+CR_COLUMNS = 7
 # rows of Data.aux
 AUX_VALUE, AUX_RATE = 0, 1
 # columns of Data.actuator
@@ -34,7 +38,7 @@ class Data(NamedTuple):
     gen: np.ndarray  # (11, nf) generalised quantities: q, q̇, q̈ (SI, rad), bias, forces per source,
     #                  total force, solve scratch, actuator forces
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
-    ancestor_cols: np.ndarray  # (nf,) int scratch: Jacobian columns of one frame's ancestors
+    crba: np.ndarray  # (nf, 7) scratch of the composite-rigid-body mass matrix (CR_* columns)
     frame: np.ndarray  # (nf, 14) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
     #                    origin velocity x, y (m/s), α and origin acceleration x, y from the
     #                    accelerations without a column plus velocity products, and the
@@ -60,7 +64,7 @@ def make_data(model: Model) -> Data:
     frame = np.zeros((nf, 14))
     frame[:, FR_COS] = 1.0
     return Data(
-        gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), ancestor_cols=np.zeros(nf, np.int64), frame=frame,
+        gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)), frame=frame,
         frame_jac=np.zeros((nf, 3, nf)), point_jac=np.zeros((3, nf)), mats=np.zeros((2, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),

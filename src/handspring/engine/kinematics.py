@@ -12,6 +12,14 @@ from __future__ import annotations
 import numpy as np
 
 from handspring.engine.data import (
+    CR_COLUMNS,
+    CR_HX,
+    CR_HY,
+    CR_INERTIA,
+    CR_MASS,
+    CR_TWIST_VX,
+    CR_TWIST_VY,
+    CR_TWIST_W,
     FR_ALPHA,
     FR_ANGLE,
     FR_AX,
@@ -108,7 +116,9 @@ def frame_kinematics(model, data, ncol):
 
     Jacobian columns follow ``data.colmap``; accelerations of coordinates
     without a column (prescribed ones during integration) are folded into
-    α/a together with the velocity-product terms.
+    α/a together with the velocity-product terms. Only the columns of a
+    frame's ancestors (``model.frame_ancestors``) are written: readers of
+    ``data.frame_jac`` must visit those columns only.
     """
     fr = data.frame
     jac = data.frame_jac
@@ -173,23 +183,19 @@ def frame_kinematics(model, data, ncol):
         # a = a_p + α_p perp(d) - ω_p² d + 2 ω_p q̇ perp(u) + q̈ u
         fr[k, FR_AX] = ax_p - al_p * dy - om_p * om_p * dx - 2.0 * om_p * qd * uy + qdd_known * ux
         fr[k, FR_AY] = ay_p + al_p * dx - om_p * om_p * dy + 2.0 * om_p * qd * ux + qdd_known * uy
-        # J = J_p with the translation rows shifted by perp(d) × the angular row
-        for j in range(ncol):
-            if p < 0:
-                jac[k, 0, j] = 0.0
-                jac[k, 1, j] = 0.0
-                jac[k, 2, j] = 0.0
-            else:
+        # J = J_p with the translation rows shifted by perp(d) × the angular row, over the
+        # ancestors' columns only: every other column of frame k is zero and is never read
+        for a in range(model.frame_depth[k] - 1):
+            j = data.colmap[model.frame_ancestors[k, a]]
+            if 0 <= j < ncol:
                 jw = jac[p, 2, j]
                 jac[k, 0, j] = jac[p, 0, j] - dy * jw
                 jac[k, 1, j] = jac[p, 1, j] + dx * jw
                 jac[k, 2, j] = jw
-        if col >= 0:
-            if prismatic:
-                jac[k, 0, col] += ux
-                jac[k, 1, col] += uy
-            else:
-                jac[k, 2, col] += 1.0
+        if 0 <= col < ncol:
+            jac[k, 0, col] = ux
+            jac[k, 1, col] = uy
+            jac[k, 2, col] = 0.0 if prismatic else 1.0
 
 
 @kernel(inline=True)
@@ -211,7 +217,7 @@ def point_velocity(data, frame, rx, ry):
 
 
 @kernel(inline=True)
-def apply_point_force(data, frame, rx, ry, fx, fy, ncol, qfrc):
+def apply_point_force(model, data, frame, rx, ry, fx, fy, ncol, qfrc):
     """Add J_pointᵀ F to ``qfrc`` for a world force (fx, fy) (N) at the point at
     world offset (rx, ry) from the origin of ``frame`` (-1: world, no-op), and
     the force to the frame's external wrench (for the joint reactions)."""
@@ -222,16 +228,21 @@ def apply_point_force(data, frame, rx, ry, fx, fy, ncol, qfrc):
     data.frame[frame, FR_FY] += fy
     data.frame[frame, FR_MZ] += moment
     jac = data.frame_jac
-    for j in range(ncol):
-        qfrc[j] += fx * jac[frame, 0, j] + fy * jac[frame, 1, j] + moment * jac[frame, 2, j]
+    for a in range(model.frame_depth[frame]):
+        j = data.colmap[model.frame_ancestors[frame, a]]
+        if 0 <= j < ncol:
+            qfrc[j] += fx * jac[frame, 0, j] + fy * jac[frame, 1, j] + moment * jac[frame, 2, j]
 
 
 @kernel
 def mass_matrix_and_bias(model, data, ncol):
     """Generalised mass matrix, bias and gravity force over the Jacobian columns.
 
-    M = Σ m J_cᵀJ_c + I J_ωᵀJ_ω,  h = Σ m J_cᵀ a_c,known + I J_ωᵀ α_known,
-    Q_g = Σ m J_cᵀ g.
+    M by the composite-rigid-body algorithm in world coordinates about the
+    origin: with I_k the spatial inertia of the subtree rooted at frame k and
+    s_j the unit twist of coordinate j, M_jk = s_jᵀ I_k s_k for j an ancestor
+    of k (or k itself), every other entry 0. h = Σ m J_cᵀ a_c,known + I J_ωᵀ α_known
+    and Q_g = Σ m J_cᵀ g body by body over the ancestors' columns.
     """
     gx = model.gravity[0]
     gy = model.gravity[1]
@@ -245,41 +256,71 @@ def mass_matrix_and_bias(model, data, ncol):
             mass[i, j] = 0.0
     jac = data.frame_jac
     fr = data.frame
-    jc = data.point_jac  # scratch: the CoM Jacobian of the current body, compacted to its ancestors' columns
-    cols = data.ancestor_cols
-    for k in range(model.n_frame):
+    cr = data.crba
+    nf = model.n_frame
+    for k in range(nf):
+        for c in range(CR_COLUMNS):
+            cr[k, c] = 0.0
+    for k in range(nf - 1, -1, -1):  # children before parents: composite inertias
         m = model.frame_f[k, FRAME_MASS]
         inertia = model.frame_f[k, FRAME_INERTIA]
-        if m == 0.0 and inertia == 0.0:
+        if m != 0.0 or inertia != 0.0:
+            cx, cy, rx, ry = point_world(data, k, model.frame_f[k, FRAME_COM_X], model.frame_f[k, FRAME_COM_Y])
+            cr[k, CR_MASS] += m
+            cr[k, CR_HX] += m * cx
+            cr[k, CR_HY] += m * cy
+            cr[k, CR_INERTIA] += inertia + m * (cx * cx + cy * cy)
+            _body_bias(model, data, k, m, inertia, rx, ry, ncol, gx, gy, bias, qg)
+        p = model.frame_i[k, FRAME_PARENT]
+        if p >= 0:
+            for c in range(CR_TWIST_W):
+                cr[p, c] += cr[k, c]
+        col = data.colmap[k]
+        if 0 <= col < ncol:  # unit twist of k's coordinate about the world origin
+            w = jac[k, 2, col]
+            cr[k, CR_TWIST_W] = w
+            cr[k, CR_TWIST_VX] = jac[k, 0, col] + w * fr[k, FR_Y]
+            cr[k, CR_TWIST_VY] = jac[k, 1, col] - w * fr[k, FR_X]
+    for k in range(nf):
+        col = data.colmap[k]
+        if not (0 <= col < ncol):
             continue
-        _, _, rx, ry = point_world(data, k, model.frame_f[k, FRAME_COM_X], model.frame_f[k, FRAME_COM_Y])
-        om = fr[k, FR_OMEGA]
-        al = fr[k, FR_ALPHA]
-        acx = fr[k, FR_AX] - al * ry - om * om * rx
-        acy = fr[k, FR_AY] + al * rx - om * om * ry
-        # only the coordinates of frame k's ancestors move it (columns ascend from the root)
-        na = 0
+        w = cr[k, CR_TWIST_W]
+        vx = cr[k, CR_TWIST_VX]
+        vy = cr[k, CR_TWIST_VY]
+        mk = cr[k, CR_MASS]
+        hx = cr[k, CR_HX]
+        hy = cr[k, CR_HY]
+        # wrench of the composite body under the unit twist: angular about O, linear
+        fz = cr[k, CR_INERTIA] * w + hx * vy - hy * vx
+        fx = mk * vx - w * hy
+        fy = mk * vy + w * hx
         for a in range(model.frame_depth[k]):
-            col = data.colmap[model.frame_ancestors[k, a]]
-            if 0 <= col < ncol:
-                jw = jac[k, 2, col]
-                cols[na] = col
-                jc[0, na] = jac[k, 0, col] - ry * jw
-                jc[1, na] = jac[k, 1, col] + rx * jw
-                jc[2, na] = jw
-                na += 1
-        for ia in range(na):
-            i = cols[ia]
-            a0 = jc[0, ia]
-            a1 = jc[1, ia]
-            a2 = jc[2, ia]
-            bias[i] += m * (a0 * acx + a1 * acy) + inertia * a2 * al
+            j = model.frame_ancestors[k, a]
+            cj = data.colmap[j]
+            if 0 <= cj < ncol:
+                v = cr[j, CR_TWIST_W] * fz + cr[j, CR_TWIST_VX] * fx + cr[j, CR_TWIST_VY] * fy
+                mass[col, cj] = v
+                mass[cj, col] = v
+
+
+@kernel(inline=True)
+def _body_bias(model, data, k, m, inertia, rx, ry, ncol, gx, gy, bias, qg):
+    """Add body k's bias and gravity terms over its ancestors' columns."""
+    jac = data.frame_jac
+    fr = data.frame
+    om = fr[k, FR_OMEGA]
+    al = fr[k, FR_ALPHA]
+    acx = fr[k, FR_AX] - al * ry - om * om * rx
+    acy = fr[k, FR_AY] + al * rx - om * om * ry
+    for a in range(model.frame_depth[k]):
+        i = data.colmap[model.frame_ancestors[k, a]]
+        if 0 <= i < ncol:
+            jw = jac[k, 2, i]
+            a0 = jac[k, 0, i] - ry * jw
+            a1 = jac[k, 1, i] + rx * jw
+            bias[i] += m * (a0 * acx + a1 * acy) + inertia * jw * al
             qg[i] += m * (a0 * gx + a1 * gy)
-            for ja in range(ia + 1):
-                mass[i, cols[ja]] += m * (a0 * jc[0, ja] + a1 * jc[1, ja]) + inertia * a2 * jc[2, ja]
-    for i in range(ncol):
-        for j in range(i):
-            mass[j, i] = mass[i, j]
 
 
 @kernel

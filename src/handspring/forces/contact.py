@@ -113,10 +113,10 @@ def apply_contact_force(model, data, i, fx, fy, ncol, qfrc):
     px = data.contact[i, CT_X]
     py = data.contact[i, CT_Y]
     fa = model.contact_i[i, CONTACT_FRAME]
-    apply_point_force(data, fa, px - data.frame[fa, FR_X], py - data.frame[fa, FR_Y], fx, fy, ncol, qfrc)
+    apply_point_force(model, data, fa, px - data.frame[fa, FR_X], py - data.frame[fa, FR_Y], fx, fy, ncol, qfrc)
     fb = model.contact_i[i, CONTACT_SURFACE_FRAME]
     if fb >= 0:
-        apply_point_force(data, fb, px - data.frame[fb, FR_X], py - data.frame[fb, FR_Y], -fx, -fy, ncol, qfrc)
+        apply_point_force(model, data, fb, px - data.frame[fb, FR_X], py - data.frame[fb, FR_Y], -fx, -fy, ncol, qfrc)
 
 
 @kernel

@@ -105,7 +105,7 @@ def spring_forces(model, data, ncol):
         fb = model.point_spring_i[i, PSPRING_FRAME_B]
         if fa >= 0:
             _, _, rx, ry = point_world(data, fa, p[PSPRING_AX], p[PSPRING_AY])
-            apply_point_force(data, fa, rx, ry, tension * ex, tension * ey, ncol, out)
+            apply_point_force(model, data, fa, rx, ry, tension * ex, tension * ey, ncol, out)
         if fb >= 0:
             _, _, rx, ry = point_world(data, fb, p[PSPRING_BX], p[PSPRING_BY])
-            apply_point_force(data, fb, rx, ry, -tension * ex, -tension * ey, ncol, out)
+            apply_point_force(model, data, fb, rx, ry, -tension * ex, -tension * ey, ncol, out)
