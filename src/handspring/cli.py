@@ -17,6 +17,11 @@ app = typer.Typer(help="Simulate gymnasts in contact with apparatus.", no_args_i
                   pretty_exceptions_enable=False)
 simulate_app = typer.Typer(help="Run one simulation.", no_args_is_help=True)
 app.add_typer(simulate_app, name="simulate")
+from handspring.cli_matching import evaluate_app, match_app, reproduce_app  # noqa: E402
+
+app.add_typer(match_app, name="match")
+app.add_typer(evaluate_app, name="evaluate")
+app.add_typer(reproduce_app, name="reproduce")
 console = Console()
 err_console = Console(stderr=True)
 

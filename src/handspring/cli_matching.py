@@ -1,0 +1,308 @@
+"""``handspring match``, ``handspring evaluate`` and ``handspring reproduce`` (Typer sub-commands)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from handspring.errors import InputError, SimulationError
+
+match_app = typer.Typer(help="Find model parameters by matching simulations to trials.", no_args_is_help=True)
+evaluate_app = typer.Typer(help="Score a parameter set on a trial.", no_args_is_help=True)
+reproduce_app = typer.Typer(help="Run a paper's whole matching protocol on the demonstration trials.",
+                            no_args_is_help=True)
+console = Console()
+err_console = Console(stderr=True)
+GENERATED_NOTE = "[bold yellow]GENERATED demonstration data, not recorded performances[/]"
+
+
+def _fail(exc: Exception, code: int):
+    from rich.markup import escape
+
+    err_console.print("[bold red]error:[/] " + escape(str(exc)))
+    raise typer.Exit(code)
+
+
+def _origin_note(origins) -> str:
+    return GENERATED_NOTE if "generated" in set(origins) else "recorded data"
+
+
+# --------------------------------------------------------------------------- vault
+
+
+def vault_objective(trials, friction, params_file, bounds, only):
+    from handspring.matching.vault_objective import VaultObjective, vault_space
+    from handspring.models.vault_parameters import default_parameters, load_parameters
+    from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+
+    base = load_parameters(params_file) if params_file else default_parameters(friction)
+    if base.friction != friction:
+        raise InputError(params_file, "friction", f"the file is for '{base.friction}' but --friction {friction}")
+    space = vault_space(friction, base)
+    if bounds:
+        space = space.with_bounds_file(bounds)
+    if only:
+        space = space.subset([n.strip() for n in only.split(",") if n.strip()])
+    loaded = [load_vault_trial(resolve_trial(t)) for t in trials]  # fail early on a bad trial
+    for t, trial in zip(trials, loaded):
+        if trial.measured is None or not trial.measured_histories:
+            raise InputError(t, "measured", "the trial has no measured outcome to match against")
+    return VaultObjective(tuple(trials), friction, space, base), [t.origin for t in loaded]
+
+
+def _write_vault_best(objective):
+    from handspring.matching.journal import atomic_write_text
+
+    def write(x, out: Path):
+        import tomli_w
+
+        params = objective.parameters(x)
+        atomic_write_text(out / "best.toml", tomli_w.dumps(params.model_dump(exclude_none=True, mode="json")))
+    return write
+
+
+def run_vault_match(trials, friction, optimizer, generations, population, workers, scheduler, seed, out, resume,
+                    params_file=None, bounds=None, only=None, progress=True):
+    from handspring.matching.evaluators import make_evaluator
+    from handspring.matching.run import run_match
+
+    objective, origins = vault_objective(trials, friction, params_file, bounds, only)
+    evaluator = make_evaluator(objective, workers, scheduler)
+    try:
+        identity = {"model": "vault", "friction": friction, "trials": list(trials), "params_file": str(params_file)}
+        result = run_match(objective, objective.space, optimizer, evaluator, out, seed=seed, generations=generations,
+                           population=population, resume=resume, progress=progress,
+                           write_best=_write_vault_best(objective), identity=identity,
+                           describe={"data_origin": origins})
+    finally:
+        evaluator.close()
+    return objective, result, origins
+
+
+@match_app.command("vault")
+def match_vault_cmd(
+    trial: list[str] = typer.Option(..., help="trial (TOML or demo:NAME); repeat for a combined match"),
+    friction: str = typer.Option("two-state", help="two-state | pseudo-coulomb"),
+    optimizer: str = typer.Option("ga", help="ga | cmaes | nelder-mead"),
+    generations: int = typer.Option(200, help="generations (Nelder-Mead: iterations)"),
+    population: int = typer.Option(50, help="population size (GA, CMA-ES)"),
+    workers: int = typer.Option(1, help="local worker processes"),
+    scheduler: str | None = typer.Option(None, help="Dask scheduler address (instead of local workers)"),
+    seed: int = typer.Option(0, help="random seed (recorded in run.json)"),
+    out: Path = typer.Option(..., help="output directory (checkpoints, best.toml, history.csv, run.json)"),
+    resume: bool = typer.Option(False, help="continue the run checkpointed in --out"),
+    params: Path | None = typer.Option(None, help="start parameters (default: the paper's Table 1 or 2)"),
+    bounds: Path | None = typer.Option(None, help="TOML [bounds] table narrowing or widening the defaults"),
+    only: str | None = typer.Option(None, help="comma-separated subset of parameters to match"),
+    progress: bool = typer.Option(True, help="show the progress bar"),
+):
+    """Match the vault model's parameters to one or more trials (paper eq. 6)."""
+    try:
+        from handspring.matching.optimizers import check_optimizer
+
+        check_optimizer(optimizer)
+        objective, result, origins = run_vault_match(trial, friction, optimizer, generations, population, workers,
+                                                     scheduler, seed, out, resume, params, bounds, only, progress)
+        components = objective.components(result.x)
+    except InputError as exc:
+        _fail(exc, 2)
+    except SimulationError as exc:
+        _fail(exc, 3)
+    t = Table(title=f"best parameters (score {result.score:.2f} %)")
+    for col in ("parameter", "start", "best", "unit"):
+        t.add_column(col, justify="left" if col == "parameter" else "right")
+    sp = objective.space
+    for i, name in enumerate(sp.names):
+        t.add_row(name, f"{sp.start[i]:.6g}", f"{result.x[i]:.6g}", sp.units[i])
+    console.print(t)
+    _print_components([(name, c) for name, c in zip(trial, components)])
+    console.print(f"{result.n_evaluations} evaluations ({result.n_replayed} from the checkpoint) in "
+                  f"{result.wall_time_s:.1f} s; wrote {out}/best.toml; trials: {_origin_note(origins)}")
+
+
+def _print_components(rows) -> None:
+    from handspring.models.vault_score import COMPONENTS
+
+    t = Table(title="score components (paper Table 3 layout; P1 in °, the rest in %)")
+    t.add_column("trial")
+    for k in (*COMPONENTS, "P", "S", "overall"):
+        t.add_column(k, justify="right")
+    for name, c in rows:
+        if "error" in c:
+            t.add_row(name, *(["-"] * 12))
+            continue
+        t.add_row(name, *(f"{c[k]:.1f}" for k in (*COMPONENTS, "P", "S", "overall")))
+    console.print(t)
+
+
+@evaluate_app.command("vault")
+def evaluate_vault_cmd(
+    params: Path = typer.Option(..., help="parameter file, e.g. DIR/best.toml from `handspring match vault`"),
+    trial: list[str] = typer.Option(..., help="trial to score on (TOML or demo:NAME); repeatable"),
+    json_out: bool = typer.Option(False, "--json", help="print one JSON object"),
+):
+    """Score a parameter set on independent trials: P1–P4, S1–S5, P, S and overall."""
+    try:
+        from handspring.models.vault import simulate_vault
+        from handspring.models.vault_parameters import load_parameters
+        from handspring.models.vault_score import vault_components
+        from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+
+        p = load_parameters(params)
+        rows, origins = [], []
+        for name in trial:
+            tr = load_vault_trial(resolve_trial(name))
+            rows.append((name, vault_components(simulate_vault(tr, p), tr)))
+            origins.append(tr.origin)
+    except InputError as exc:
+        _fail(exc, 2)
+    except SimulationError as exc:
+        _fail(exc, 3)
+    if json_out:
+        typer.echo(json.dumps({"params": str(params), "friction": p.friction,
+                               "trials": {n: {**c, "data_origin": o} for (n, c), o in zip(rows, origins)}}))
+        return
+    _print_components(rows)
+    console.print(f"friction: {p.friction}; trials: {_origin_note(origins)}")
+
+
+# --------------------------------------------------------------------------- landing
+
+
+def run_landing_match(trial, model, optimizer, generations, population, workers, scheduler, seed, out, resume,
+                      params_file=None, progress=True):
+    from handspring.matching.evaluators import make_evaluator
+    from handspring.matching.journal import atomic_write_text
+    from handspring.matching.landing_objective import LandingObjective, landing_space
+    from handspring.matching.run import run_match
+    from handspring.models.landing_parameters import default_landing_parameters, load_landing_parameters
+    from handspring.trials.landing_trial import load_landing_trial, resolve_landing_trial
+
+    if model not in (1, 2, 3):
+        raise InputError("<command line>", "--model", f"must be 1, 2 or 3, got {model}")
+    p = load_landing_parameters(params_file) if params_file else default_landing_parameters()
+    loaded = load_landing_trial(resolve_landing_trial(trial))
+    objective = LandingObjective(trial, model, landing_space(p, loaded.vault), p)
+
+    def write_best(x, out: Path):
+        import tempfile
+
+        from handspring.models.landing_activations import save_activations
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = save_activations(objective.activations(x), Path(tmp) / "a.toml",
+                                    comment=f"matched to {trial} ({loaded.origin} data), Model {model}")
+            atomic_write_text(out / "best_activations.toml", path.read_text())
+
+    evaluator = make_evaluator(objective, workers, scheduler)
+    try:
+        result = run_match(objective, objective.space, optimizer, evaluator, out, seed=seed, generations=generations,
+                           population=population, resume=resume, progress=progress, write_best=write_best,
+                           identity={"model": f"landing-{model}", "trial": trial, "params_file": str(params_file)},
+                           describe={"data_origin": [loaded.origin]})
+    finally:
+        evaluator.close()
+    return objective, result, loaded
+
+
+@match_app.command("landing")
+def match_landing_cmd(
+    model: int = typer.Option(3, help="1 | 2 | 3"),
+    trial: str = typer.Option(..., help="landing trial (TOML or demo:landing-BR / demo:landing-FR)"),
+    optimizer: str = typer.Option("nelder-mead", help="nelder-mead | cmaes | ga"),
+    generations: int = typer.Option(1000, help="iterations (Nelder-Mead) or generations"),
+    population: int = typer.Option(16, help="population (CMA-ES, GA)"),
+    workers: int = typer.Option(1, help="local worker processes"),
+    scheduler: str | None = typer.Option(None, help="Dask scheduler address"),
+    seed: int = typer.Option(0, help="random seed"),
+    out: Path = typer.Option(..., help="output directory"),
+    resume: bool = typer.Option(False, help="continue the run checkpointed in --out"),
+    params: Path | None = typer.Option(None, help="landing parameter file (default: Tables A1-A8)"),
+    progress: bool = typer.Option(True, help="show the progress bar"),
+):
+    """Match the 32 activation parameters of a landing model to a trial (paper eq. 1)."""
+    try:
+        from handspring.matching.optimizers import check_optimizer
+
+        check_optimizer(optimizer)
+        objective, result, loaded = run_landing_match(trial, model, optimizer, generations, population, workers,
+                                                      scheduler, seed, out, resume, params, progress)
+        c = objective.components(result.x)
+    except InputError as exc:
+        _fail(exc, 2)
+    except SimulationError as exc:
+        _fail(exc, 3)
+    _print_landing_rows([(f"Model {model}, {loaded.name}", c)])
+    console.print(f"{result.n_evaluations} evaluations in {result.wall_time_s:.1f} s; wrote "
+                  f"{out}/best_activations.toml; trial: {_origin_note([loaded.origin])}")
+
+
+def _print_landing_rows(rows) -> None:
+    t = Table(title="landing score (paper Table 1 layout, %; trunk in °)")
+    for col in ("model / trial", "VGRF", "HGRF", "joint angles", "trunk", "overall"):
+        t.add_column(col, justify="left" if col.startswith("model") else "right")
+    for name, c in rows:
+        if "error" in c:
+            t.add_row(name, "-", "-", "-", "-", f"{c['score']:.0f} (failed)")
+        else:
+            t.add_row(name, *(f"{c[k]:.1f}" for k in ("vgrf", "hgrf", "joint_angles", "trunk", "score")))
+    console.print(t)
+
+
+# --------------------------------------------------------------------------- reproduce
+
+
+
+
+@reproduce_app.command("vault")
+def reproduce_vault_cmd(
+    out: Path = typer.Option(..., help="output directory"),
+    optimizer: str = typer.Option("ga", help="ga | cmaes | nelder-mead"),
+    generations: int = typer.Option(200, help="generations per match (the paper: 200)"),
+    population: int = typer.Option(50, help="population"),
+    workers: int = typer.Option(2, help="local worker processes"),
+    scheduler: str | None = typer.Option(None, help="Dask scheduler address"),
+    seed: int = typer.Option(0, help="random seed"),
+    resume: bool = typer.Option(False, help="continue interrupted sub-runs"),
+    progress: bool = typer.Option(True, help="show progress bars"),
+):
+    """The vault paper's protocol on demo:vault-L1..L3: individual matches, combined L1+L2, evaluation on L3."""
+    try:
+        from handspring.matching.reproduce import reproduce_vault
+
+        path = reproduce_vault(out, optimizer, generations, population, workers, scheduler, seed, resume, progress,
+                               console)
+    except InputError as exc:
+        _fail(exc, 2)
+    except SimulationError as exc:
+        _fail(exc, 3)
+    console.print(f"wrote {path}; {GENERATED_NOTE}")
+
+
+@reproduce_app.command("landing")
+def reproduce_landing_cmd(
+    out: Path = typer.Option(..., help="output directory"),
+    optimizer: str = typer.Option("nelder-mead", help="nelder-mead | cmaes | ga"),
+    generations: int = typer.Option(1000, help="iterations per match"),
+    population: int = typer.Option(16, help="population (CMA-ES, GA)"),
+    workers: int = typer.Option(1, help="local worker processes"),
+    scheduler: str | None = typer.Option(None, help="Dask scheduler address"),
+    seed: int = typer.Option(0, help="random seed"),
+    resume: bool = typer.Option(False, help="continue interrupted sub-runs"),
+    progress: bool = typer.Option(True, help="show progress bars"),
+):
+    """The landing paper's protocol on demo:landing-BR/FR: Models 1-3 matched on both vaults."""
+    try:
+        from handspring.matching.reproduce import reproduce_landing
+
+        path = reproduce_landing(out, optimizer, generations, population, workers, scheduler, seed, resume,
+                                 progress, console)
+    except InputError as exc:
+        _fail(exc, 2)
+    except SimulationError as exc:
+        _fail(exc, 3)
+    console.print(f"wrote {path}; {GENERATED_NOTE}")

@@ -1,0 +1,12 @@
+"""Parameter determination: match simulations to trials (issue workflow of both papers).
+
+Layers: a :class:`~handspring.matching.space.ParameterSpace` (names, bounds,
+start values); an objective that scores one parameter vector
+(:mod:`~handspring.matching.vault_objective`,
+:mod:`~handspring.matching.landing_objective`); an evaluator that scores a
+population as one batch (:mod:`~handspring.matching.evaluators`: in-process,
+a local process pool, or a Dask cluster); an optimiser adapter over pymoo's
+GA, ``cma`` or SciPy's Nelder–Mead (:mod:`~handspring.matching.optimizers`);
+and :func:`~handspring.matching.run.run_match`, which journals every
+evaluation to disk so a run can be resumed to the same answer.
+"""

@@ -1,0 +1,156 @@
+"""Scoring a population as one batch: in-process, on local cores, or on a Dask cluster.
+
+Every evaluator maps ``objective`` (a picklable callable x -> score) over the
+rows of X and returns the scores in row order. The objective is shipped once
+per worker and keeps its compiled models there (each worker builds them on
+first use). Rows are sent in chunks, one or a few per worker, so the per-task
+overhead is paid per chunk, not per simulation.
+
+A worker that dies loses no work: the local pool is rebuilt and the unfinished
+chunks are submitted again (up to ``retries`` times); Dask reschedules the
+tasks of a lost worker itself (``retries`` per task). Either way the answer
+is the same as without the failure, because scoring is deterministic.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+
+import numpy as np
+
+from handspring.errors import InputError
+
+_WORKER_OBJECTIVE = None  # the objective inside a pool worker
+
+
+def _chunks(n: int, parts: int) -> list[slice]:
+    parts = max(1, min(parts, n))
+    edges = np.linspace(0, n, parts + 1).round().astype(int)
+    return [slice(a, b) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+
+
+def score_rows(objective, rows) -> np.ndarray:
+    """Scores of the rows of a 2-D array (one task's work)."""
+    return np.array([objective(x) for x in np.atleast_2d(rows)], float)
+
+
+class SerialEvaluator:
+    """Scores in this process (one core)."""
+
+    workers = 1
+    description = "in-process (1 core)"
+
+    def __init__(self, objective):
+        self.objective = objective
+
+    def __call__(self, X) -> np.ndarray:
+        return score_rows(self.objective, X)
+
+    def close(self) -> None:
+        pass
+
+
+def _init_worker(objective) -> None:
+    global _WORKER_OBJECTIVE
+    _WORKER_OBJECTIVE = objective
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+def _score_in_worker(rows) -> np.ndarray:
+    return score_rows(_WORKER_OBJECTIVE, rows)
+
+
+class LocalEvaluator:
+    """Scores on ``workers`` local processes (``concurrent.futures``, spawn start method)."""
+
+    def __init__(self, objective, workers: int, retries: int = 3, chunks_per_worker: int = 2):
+        if workers < 1:
+            raise InputError("<command line>", "--workers", f"must be at least 1, got {workers}")
+        self.objective = objective
+        self.workers = workers
+        self.retries = retries
+        self.chunks_per_worker = chunks_per_worker
+        self.description = f"local process pool ({workers} workers)"
+        self._pool = None
+
+    def _start(self):
+        ctx = multiprocessing.get_context("spawn")
+        self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init_worker,
+                                         initargs=(self.objective,))
+
+    def __call__(self, X) -> np.ndarray:
+        X = np.atleast_2d(X)
+        out = np.full(X.shape[0], np.nan)
+        pending = _chunks(X.shape[0], self.workers * self.chunks_per_worker)
+        for _attempt in range(self.retries + 1):
+            if self._pool is None:
+                self._start()
+            futures = {self._pool.submit(_score_in_worker, X[s]): s for s in pending}
+            failed = []
+            for future, s in futures.items():
+                try:
+                    out[s] = future.result()
+                except BrokenProcessPool:
+                    failed.append(s)
+            if not failed:
+                return out
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+            pending = failed
+        raise RuntimeError(f"local workers kept dying: {len(pending)} chunks unscored after {self.retries} retries")
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+
+class DaskEvaluator:
+    """Scores on a Dask cluster: ``address`` of a scheduler, or an existing ``client``."""
+
+    def __init__(self, objective, address: str | None = None, client=None, retries: int = 3, timeout: float = 10.0):
+        try:
+            from distributed import Client
+        except ImportError as exc:  # pragma: no cover - dependency declared
+            raise InputError("<command line>", "--scheduler", "dask.distributed is not installed") from exc
+        if client is None:
+            try:
+                client = Client(address, timeout=timeout)
+            except (OSError, TimeoutError) as exc:
+                raise InputError("<command line>", "--scheduler", f"no Dask scheduler answers at {address!r}: "
+                                 f"{exc}") from None
+            self._own = True
+        else:
+            self._own = False
+        self.client = client
+        self.retries = retries
+        nthreads = sum(self.client.nthreads().values()) or 1
+        self.workers = nthreads
+        self.description = f"Dask cluster at {self.client.scheduler.address} ({nthreads} threads)"
+        self._objective = self.client.scatter(objective, broadcast=True)
+
+    def __call__(self, X) -> np.ndarray:
+        X = np.atleast_2d(X)
+        slices = _chunks(X.shape[0], 2 * self.workers)
+        futures = [self.client.submit(score_rows, self._objective, X[s], retries=self.retries, pure=False)
+                   for s in slices]
+        out = np.full(X.shape[0], np.nan)
+        for s, scores in zip(slices, self.client.gather(futures)):
+            out[s] = scores
+        return out
+
+    def close(self) -> None:
+        if self._own:
+            self.client.close()
+
+
+def make_evaluator(objective, workers: int = 1, scheduler: str | None = None):
+    """The evaluator the command line asks for."""
+    if scheduler:
+        return DaskEvaluator(objective, address=scheduler)
+    if workers == 1:
+        return SerialEvaluator(objective)
+    return LocalEvaluator(objective, workers)

@@ -1,0 +1,93 @@
+"""The evaluation journal: every scored parameter vector of a run, on disk.
+
+Resuming re-runs the optimiser from the start with the same seed; every
+vector it asks for that the journal holds is answered from the journal, so
+the optimiser retraces the interrupted run exactly and then carries on. The
+result equals an uninterrupted run's because the optimisers are
+deterministic given their seed and the scores, and the scores come back
+bit for bit. The journal is rewritten atomically (a temporary file, then
+``os.replace``) after every batch, so a run killed at any instant leaves
+either the previous or the new checkpoint, never a torn one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from handspring.errors import InputError
+
+JOURNAL_FILE = "journal.npz"
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode())
+
+
+class Journal:
+    """Scores keyed by the exact bytes of x, plus the run's identity (``meta``)."""
+
+    def __init__(self, path: Path, meta: dict, n_params: int):
+        self.path = Path(path)
+        self.meta = meta
+        self.n = n_params
+        self.x = np.zeros((0, n_params))
+        self.f = np.zeros(0)
+        self._index: dict[bytes, float] = {}
+        self.replayed = 0
+
+    @classmethod
+    def open(cls, directory: Path, meta: dict, n_params: int, resume: bool) -> Journal:
+        journal = cls(Path(directory) / JOURNAL_FILE, meta, n_params)
+        if resume:
+            if not journal.path.is_file():
+                raise InputError(directory, JOURNAL_FILE, "no checkpoint to resume from")
+            with np.load(journal.path, allow_pickle=False) as data:
+                saved = json.loads(str(data["meta"]))
+                if saved != meta:
+                    diff = sorted(k for k in set(saved) | set(meta) if saved.get(k) != meta.get(k))
+                    raise InputError(directory, f"{JOURNAL_FILE} ({', '.join(diff)})",
+                                     "the checkpoint was written by a different run (options differ); "
+                                     "resume with the same options or use another --out")
+                journal.x, journal.f = data["x"].copy(), data["f"].copy()
+            journal._index = {row.tobytes(): float(v) for row, v in zip(journal.x, journal.f)}
+        elif journal.path.exists():
+            raise InputError(directory, JOURNAL_FILE, "exists: pass --resume to continue that run, or choose "
+                             "another --out")
+        return journal
+
+    def lookup(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """(scores with NaN where unknown, mask of unknown rows)."""
+        X = np.ascontiguousarray(np.atleast_2d(X), float)
+        f = np.array([self._index.get(row.tobytes(), np.nan) for row in X])
+        return f, np.isnan(f)
+
+    def record(self, X, f) -> None:
+        X = np.ascontiguousarray(np.atleast_2d(X), float)
+        f = np.asarray(f, float)
+        self.x = np.vstack([self.x, X])
+        self.f = np.concatenate([self.f, f])
+        for row, v in zip(X, f):
+            self._index[row.tobytes()] = float(v)
+
+    def save(self) -> None:
+        import io
+
+        buf = io.BytesIO()
+        np.savez(buf, x=self.x, f=self.f, meta=json.dumps(self.meta))
+        atomic_write_bytes(self.path, buf.getvalue())
+
+    def __len__(self) -> int:
+        return self.f.size

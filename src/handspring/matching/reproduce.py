@@ -1,0 +1,152 @@
+"""The papers' whole matching protocols on the bundled (GENERATED) demonstration trials.
+
+Vault (Jackson, Hiley & Yeadon): for each friction implementation, match
+demo:vault-L1 and demo:vault-L2 on their own, then both together (the mean
+score), and evaluate the combined parameters on demo:vault-L3.
+
+Landing (Mills, Pain & Yeadon): match the 32 activation parameters of each
+of Models 1–3 to demo:landing-BR and demo:landing-FR.
+
+Each match is a sub-directory with its own checkpoint (``--resume`` continues
+any of them); the summary ``table.md``/``table.csv`` follow the papers'
+Table 3 and Table 1 layouts, with the run times, the figures, and the
+statement that the trials are generated.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from handspring.matching.journal import atomic_write_text
+
+GENERATED = ("All trials are GENERATED demonstration data (handspring.trials.demo_vault / demo_landing), "
+             "not recorded performances: matching them is an identifiability check, not a validation.")
+VAULT_TRIALS = ("demo:vault-L1", "demo:vault-L2")
+VAULT_EVALUATION = "demo:vault-L3"
+LANDING_TRIALS = ("demo:landing-BR", "demo:landing-FR")
+
+
+def reproduce_vault(out, optimizer, generations, population, workers, scheduler, seed, resume, progress, console):
+    from handspring.cli_matching import run_vault_match
+    from handspring.matching.vault_objective import VaultObjective
+    from handspring.models.vault_score import COMPONENTS
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, results, times = [], {}, {}
+    for friction in ("two-state", "pseudo-coulomb"):
+        plan = [(f"{t.split('-')[-1]}", (t,)) for t in VAULT_TRIALS] + [("L1+L2", VAULT_TRIALS)]
+        for label, trials in plan:
+            sub = out / friction / label
+            console.print(f"[bold]{friction}[/]: matching {' + '.join(trials)}")
+            start = time.perf_counter()
+            objective, result, _ = run_vault_match(list(trials), friction, optimizer, generations, population,
+                                                   workers, scheduler, seed, sub, _resume(sub, resume),
+                                                   progress=progress)
+            times[f"{friction} {label}"] = time.perf_counter() - start
+            for trial, comp in zip(trials, objective.components(result.x)):
+                rows.append({"friction": friction, "phase": f"match {label}", "trial": trial, **comp})
+            if label == "L1+L2":
+                evaluation = VaultObjective((VAULT_EVALUATION,), friction, objective.space, objective.base)
+                comp = evaluation.components(result.x)[0]
+                rows.append({"friction": friction, "phase": "evaluation", "trial": VAULT_EVALUATION, **comp})
+                results[friction] = (evaluation, result.x)
+    columns = ("friction", "phase", "trial", *COMPONENTS, "P", "S", "overall")
+    _write_table(out, rows, columns, "Vault: score components (paper Table 3 layout; P1 in °, others %)", times)
+    _vault_figure(out, results)
+    return out / "table.md"
+
+
+def _resume(sub: Path, resume: bool) -> bool:
+    return resume and (sub / "journal.npz").exists()
+
+
+def _vault_figure(out: Path, results: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from handspring.models.vault import simulate_vault
+    from handspring.models.vault_output import fingertip_tangential
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
+    trial = None
+    for friction, (objective, x) in results.items():
+        problem = objective.problems()[0]
+        trial = problem.trial
+        setup = problem.patched_setup(objective.space.as_dict(x))
+        r = simulate_vault(trial, setup.params, objective.options, setup=setup)
+        t = (r.histories.t - r.touchdown_time) * 1e3
+        axes[0].plot(t, np.degrees(r.histories.q[:, r.index.coord("table_angle")]), label=friction)
+        axes[1].plot(t, fingertip_tangential(r) * 1e3, label=friction)
+        touchdown = r.touchdown_time
+    if trial is not None:
+        tt = (np.asarray(trial.time) - touchdown) * 1e3
+        axes[0].plot(tt, np.degrees(trial.measured_histories["table_angle"]), "k.", ms=2, label="trial (generated)")
+        axes[1].plot(tt, trial.measured_histories["fingertip_tangential"] * 1e3, "k.", ms=2)
+    axes[0].set_ylabel("table angle (°)")
+    axes[1].set_ylabel("fingertip tangential displacement (mm)")
+    axes[1].set_xlabel("time from touchdown (ms)")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"Evaluation on {VAULT_EVALUATION}: combined-match parameters\n(GENERATED demonstration data)",
+                 fontsize=10)
+    fig.savefig(out / "evaluation_L3.png", dpi=120)
+    plt.close(fig)
+
+
+def reproduce_landing(out, optimizer, generations, population, workers, scheduler, seed, resume, progress, console):
+    from handspring.cli_matching import run_landing_match
+    from handspring.models.landing import simulate_landing
+    from handspring.viz.landing_plots import plot_landing
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, times = [], {}
+    for trial in LANDING_TRIALS:
+        matched = []
+        for model in (1, 2, 3):
+            sub = out / trial.removeprefix("demo:") / f"model{model}"
+            console.print(f"[bold]Model {model}[/]: matching {trial}")
+            start = time.perf_counter()
+            objective, result, loaded = run_landing_match(trial, model, optimizer, generations, population, workers,
+                                                          scheduler, seed, sub, _resume(sub, resume),
+                                                          progress=progress)
+            times[f"{trial} model {model}"] = time.perf_counter() - start
+            comp = objective.components(result.x)
+            rows.append({"trial": trial, "model": model, **{k: v for k, v in comp.items() if k != "joints"}})
+            _, setup = objective.setup_for(result.x)
+            matched.append(simulate_landing(objective.params, loaded.vault, model, setup=setup))
+        series = {"time": loaded.force_time, "vgrf": loaded.vgrf, "hgrf": loaded.hgrf,
+                  "angle_time": loaded.kinematics_time, "trunk_angle": loaded.angles["trunk"],
+                  **{f"{a}_angle": loaded.angles[a] for a in ("ankle", "knee", "hip", "shoulder")}}
+        plot_landing(matched, out / f"{trial.removeprefix('demo:')}.png", series,
+                     f"matched to {trial}: GENERATED demonstration data")
+    columns = ("trial", "model", "vgrf", "hgrf", "joint_angles", "trunk", "score")
+    _write_table(out, rows, columns, "Landing: score terms (paper Table 1 layout, %; trunk in °)", times)
+    return out / "table.md"
+
+
+def _write_table(out: Path, rows, columns, title: str, times: dict) -> None:
+    def cell(v):
+        return f"{v:.1f}" if isinstance(v, float) else str(v)
+
+    with (out / "table.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([r.get(c, "") for c in columns])
+    lines = [f"# {title}", "", GENERATED, "", "| " + " | ".join(columns) + " |",
+             "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(cell(r.get(c, "failed")) for c in columns) + " |" for r in rows]
+    lines += ["", "## Run times", "", "| match | wall time (s) |", "|---|---:|"]
+    lines += [f"| {k} | {v:.1f} |" for k, v in times.items()]
+    atomic_write_text(out / "table.md", "\n".join(lines) + "\n")
+    atomic_write_text(out / "times.json", json.dumps(times, indent=2))

@@ -1,0 +1,179 @@
+"""The vault matching objective: mean eq. 6 score over one or more trials.
+
+Parameters are named by their path in :class:`~handspring.models.vault_parameters.VaultParameters`
+(``contact.stiffness`` is K_CS, …; :data:`VAULT_PARAMETERS`). **(choice)**
+default bounds: every stiffness and damping from half to twice its Table 1
+(two-state) or Table 2 (pseudo-Coulomb) value; μ, μ_k, μ_s in [0.3, 1.2];
+b in [500, 10 000] kg/s; v_lim in [0.05, 2] m/s. μ_s below μ_k is repaired
+to μ_s = μ_k (static friction is never below kinetic). A simulation that
+fails (no take-off within the trial, a contact point driven through its
+maximum penetration) scores :data:`FAILED_SCORE`.
+
+Speed: the compiled model of each trial is built once per process; a
+parameter vector only rescales the model-table entries its parameters own.
+Which entries those are is found by building the model with each parameter
+perturbed and checking that exactly those entries change, in proportion
+(``VaultProblem``); tests check the patched model equals a rebuilt one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from handspring.errors import InputError, SimulationError
+from handspring.integrate.simulate import SimulationOptions
+from handspring.matching.space import ParameterSpace
+from handspring.models.vault import setup_vault, simulate_vault
+from handspring.models.vault_parameters import VaultParameters, default_parameters
+from handspring.models.vault_score import vault_components
+
+FAILED_SCORE = 1000.0  # % — any failed simulation scores far above every real one
+COMMON = {
+    "contact.stiffness": ("K_CS", "N/m"), "contact.damping": ("D_CS", "N·s/m²"),
+    "knuckle.stiffness": ("K_KT", "N·m/rad"), "knuckle.damping": ("D_KT", "N·m·s/rad"),
+    "shoulder.stiffness": ("K_SH", "N/m"), "shoulder.damping": ("D_SH", "N·s/m"),
+    "table.stiffness1": ("K_TT1", "N·m/rad"), "table.stiffness2": ("K_TT2", "N·m/rad²"),
+    "table.damping": ("D_TT", "N·m·s/rad²"),
+}
+VAULT_PARAMETERS = {
+    "two-state": {**COMMON, "two_state.mu_k": ("μ_k", "-"), "two_state.mu_s": ("μ_s", "-")},
+    "pseudo-coulomb": {**COMMON, "pseudo_coulomb.mu": ("μ", "-"), "pseudo_coulomb.b": ("b", "kg/s"),
+                       "pseudo_coulomb.v_lim": ("v_lim", "m/s")},
+}
+_FIXED_BOUNDS = {"two_state.mu_k": (0.3, 1.2), "two_state.mu_s": (0.3, 1.2), "pseudo_coulomb.mu": (0.3, 1.2),
+                 "pseudo_coulomb.b": (500.0, 10000.0), "pseudo_coulomb.v_lim": (0.05, 2.0)}
+MODEL_TABLES = ("contact_f", "spring_f", "friction_f", "point_spring_f", "actuator_f", "frame_f")
+
+
+def get_value(params: VaultParameters, name: str) -> float:
+    section, key = name.split(".")
+    return float(getattr(getattr(params, section), key))
+
+
+def with_values(params: VaultParameters, values: dict) -> VaultParameters:
+    """``params`` with dotted-name values replaced (μ_s repaired to at least μ_k)."""
+    sections: dict = {}
+    for name, v in values.items():
+        section, key = name.split(".")
+        sections.setdefault(section, {})[key] = float(v)
+    if "two_state" in sections or "two_state.mu_k" in values:
+        ts = {**params.two_state.model_dump(), **sections.get("two_state", {})}
+        ts["mu_s"] = max(ts["mu_s"], ts["mu_k"])
+        sections["two_state"] = ts
+    update = {s: getattr(params, s).model_copy(update=v) for s, v in sections.items()}
+    return params.model_copy(update=update)
+
+
+def vault_space(friction: str, params: VaultParameters | None = None) -> ParameterSpace:
+    """The Table 1 (two-state) or Table 2 (pseudo-Coulomb) parameters with the default bounds."""
+    if friction not in VAULT_PARAMETERS:
+        raise InputError("<command line>", "--friction", f"must be one of {', '.join(VAULT_PARAMETERS)}")
+    params = params or default_parameters(friction)
+    names = tuple(VAULT_PARAMETERS[friction])
+    start = np.array([get_value(params, n) for n in names])
+    lower = np.array([_FIXED_BOUNDS.get(n, (0.5 * v, 0.0))[0] for n, v in zip(names, start)])
+    upper = np.array([_FIXED_BOUNDS[n][1] if n in _FIXED_BOUNDS else 2.0 * v for n, v in zip(names, start)])
+    units = tuple(VAULT_PARAMETERS[friction][n][1] for n in names)
+    return ParameterSpace(names, lower, upper, np.clip(start, lower, upper), units)
+
+
+@dataclass
+class VaultProblem:
+    """One trial's compiled model and the model-table entries each parameter owns."""
+
+    trial: object
+    setup: object
+    base: VaultParameters
+    entries: dict = field(default_factory=dict)  # name -> [(table, flat index, base entry)]
+
+    @classmethod
+    def build(cls, trial, base: VaultParameters, names) -> VaultProblem:
+        setup = setup_vault(trial, base)
+        problem = cls(trial, setup, base)
+        for name in names:
+            problem.entries[name] = problem._owned_entries(name)
+        return problem
+
+    def _owned_entries(self, name: str) -> list:
+        v0 = get_value(self.base, name)
+        factor = 0.8 if name == "two_state.mu_k" else 1.25  # keep μ_k <= μ_s so no repair interferes
+        v1 = v0 * factor if v0 != 0 else 1.0
+        other = setup_vault(self.trial, with_values(self.base, {name: v1}))
+        if not np.array_equal(other.y0, self.setup.y0):
+            raise RuntimeError(f"parameter {name} changes the initial state; it cannot be patched")
+        owned = []
+        for table in MODEL_TABLES:
+            a, b = getattr(self.setup.model, table).ravel(), getattr(other.model, table).ravel()
+            for k in np.flatnonzero(a != b):
+                if a[k] == 0 or not math.isclose(b[k] / a[k], v1 / v0, rel_tol=1e-12):
+                    raise RuntimeError(f"parameter {name} enters {table} non-linearly; it cannot be patched")
+                owned.append((table, int(k), float(a[k])))
+        if not owned:
+            raise RuntimeError(f"parameter {name} changes no model entry")
+        return owned
+
+    def patched_setup(self, values: dict):
+        """The setup with the model tables rescaled to ``values`` (dotted names)."""
+        values = with_values(self.base, values)
+        tables = {}
+        for name, owned in self.entries.items():
+            v, v0 = get_value(values, name), get_value(self.base, name)
+            for table, k, entry in owned:
+                if table not in tables:
+                    tables[table] = getattr(self.setup.model, table).copy()
+                tables[table].ravel()[k] = v if entry == v0 else entry * (v / v0)  # exact where stored as is
+        return replace(self.setup, model=self.setup.model._replace(**tables), params=values)
+
+
+@dataclass
+class VaultObjective:
+    """Mean vault score (eq. 6, %) over ``trials`` (paths or demo:NAME) as a function of x."""
+
+    trials: tuple[str, ...]
+    friction: str
+    space: ParameterSpace
+    base: VaultParameters | None = None
+    options: SimulationOptions = field(default_factory=SimulationOptions)
+
+    def __post_init__(self):
+        self.base = self.base or default_parameters(self.friction)
+        self._problems = None
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_problems"] = None  # rebuilt in every process
+        return state
+
+    @property
+    def key(self) -> str:
+        return f"vault:{self.friction}:{','.join(self.trials)}:{','.join(self.space.names)}"
+
+    def problems(self) -> list[VaultProblem]:
+        if self._problems is None:
+            from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+
+            self._problems = [VaultProblem.build(load_vault_trial(resolve_trial(t)), self.base, self.space.names)
+                              for t in self.trials]
+        return self._problems
+
+    def components(self, x) -> list[dict]:
+        """Per trial: the score components (or ``{"overall": FAILED_SCORE, "error": ...}``)."""
+        values = self.space.as_dict(x)
+        out = []
+        for problem in self.problems():
+            setup = problem.patched_setup(values)
+            try:
+                result = simulate_vault(problem.trial, setup.params, self.options, setup=setup)
+                out.append(vault_components(result, problem.trial))
+            except (SimulationError, InputError) as exc:
+                out.append({"overall": FAILED_SCORE, "error": str(exc)})
+        return out
+
+    def __call__(self, x) -> float:
+        return float(np.mean([c["overall"] for c in self.components(x)]))
+
+    def parameters(self, x) -> VaultParameters:
+        return with_values(self.base, self.space.as_dict(x))

@@ -1,0 +1,33 @@
+"""Cheap picklable objectives for the matching tests (importable by worker processes)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+
+class Sphere:
+    """Σ (x - c)², minimum 0 at c."""
+
+    def __init__(self, centre):
+        self.centre = np.asarray(centre, float)
+
+    def __call__(self, x) -> float:
+        return float(np.sum((np.asarray(x) - self.centre) ** 2))
+
+
+class DiesOnce(Sphere):
+    """A Sphere whose first call in any process kills that process once (a crashed worker),
+    using ``marker`` to remember that it already happened."""
+
+    def __init__(self, centre, marker):
+        super().__init__(centre)
+        self.marker = str(marker)
+
+    def __call__(self, x) -> float:
+        if not Path(self.marker).exists():
+            Path(self.marker).write_text("died")
+            os._exit(13)
+        return super().__call__(x)
