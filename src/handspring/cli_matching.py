@@ -71,6 +71,11 @@ def run_vault_match(trials, friction, optimizer, generations, population, worker
     from handspring.matching.run import run_match
 
     objective, origins = vault_objective(trials, friction, params_file, bounds, only)
+    if not resume:
+        for trial, c in zip(trials, objective.components(objective.space.start)):
+            if "error" in c:
+                raise InputError(trial, "(trial)", f"the model cannot simulate this trial with the start "
+                                 f"parameters, so it cannot be matched: {c['error']}")
     evaluator = make_evaluator(objective, workers, scheduler)
     try:
         identity = {"model": "vault", "friction": friction, "trials": list(trials), "params_file": str(params_file)}
@@ -187,6 +192,10 @@ def run_landing_match(trial, model, optimizer, generations, population, workers,
     p = load_landing_parameters(params_file) if params_file else default_landing_parameters()
     loaded = load_landing_trial(resolve_landing_trial(trial))
     objective = LandingObjective(trial, model, landing_space(p, loaded.vault), p)
+    start = objective.components(objective.space.start)
+    if "error" in start and not resume:
+        raise InputError(trial, "(trial)", f"the model cannot simulate this landing with the start activations, "
+                         f"so it cannot be matched: {start['error']}")
 
     def write_best(x, out: Path):
         import tempfile

@@ -60,6 +60,8 @@ from handspring.errors import InputError
 __all__ = [
     "vault_score",
     "landing_score",
+    "vault_components",
+    "landing_components",
     "rms_difference_percent_of_max",
     "rms_difference_percent_of_peak",
     "rms_difference_percent_of_range",
@@ -283,3 +285,23 @@ def landing_score(vgrf: float, hgrf: float, joint_angles: float, trunk: float) -
             raise InputError(None, field, f"must be finite, got {v!r}")
         total += v
     return total / 4.0
+
+
+# ----------------------------------------------------------------------------
+# components from a simulation and a trial (defined beside their models)
+
+def vault_components(result, trial) -> dict:
+    """P1–P4, S1–S5, P, S and overall of a VaultResult against a VaultTrial
+    (:func:`handspring.models.vault_score.vault_components`)."""
+    from handspring.models.vault_score import vault_components as components
+
+    return components(result, trial)
+
+
+def landing_components(result, trial) -> dict:
+    """VGRF, HGRF, joint-angle (mean and per joint), trunk terms and the score of a
+    LandingResult against a LandingTrial (:func:`handspring.models.landing_score.landing_components`)."""
+    from handspring.models.landing_score import landing_components as components
+
+    return components(result, trial)
+
