@@ -237,7 +237,12 @@ def test_subprocess_second_run(capsys):
     printed, not asserted."""
     exe = shutil.which("handspring")
     assert exe is not None, "the handspring executable is not on PATH"
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
+    # the same package files as this process (site-packages in CI, src/ in an editable checkout): numba's
+    # cache is keyed by source path, so another copy would recompile every kernel
+    import handspring
+
+    package_root = str(Path(handspring.__file__).resolve().parents[1])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [package_root, os.environ.get("PYTHONPATH")])))
     start = time.perf_counter()
     proc = subprocess.run([exe, "simulate", "vault", "--json"], capture_output=True, text=True, env=env,
                           timeout=600, check=False)

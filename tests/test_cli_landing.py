@@ -40,7 +40,8 @@ def test_plot_and_save(tmp_path):
     img = imread(png)
     assert img[..., :3].std() > 0.05  # not a blank canvas
     header = [line for line in csv.read_text().splitlines() if not line.startswith("#")][0].split(",")
-    data = np.loadtxt(csv, delimiter=",", comments="#", skiprows=1 + 6)
+    n_meta = sum(1 for line in csv.read_text().splitlines() if line.startswith("#"))
+    data = np.loadtxt(csv, delimiter=",", skiprows=n_meta + 1)
     assert header[0] == "time_s" and "vgrf_N" in header and "ankle_jrf_N" in header
     assert data.shape[1] == len(header) and data[-1, 0] == pytest.approx(0.1)
     res = runner.invoke(app, ["simulate", "landing", "--plot", str(png)])

@@ -123,6 +123,7 @@ def test_cli_match_evaluate_and_kill_then_resume(tmp_path):
     (["--optimizer", "pso"], "--optimizer"),
     (["--trial", "demo:landing-FR"], "unknown demo trial"),
     (["--scheduler", "tcp://127.0.0.1:9"], "no Dask scheduler answers"),
+    (["--optimizer", "cmaes", "--only", "shoulder.stiffness"], "at least 2 parameters"),
 ])
 def test_bad_input_stops_before_work(tmp_path, args, message):
     base = ["match", "vault", "--trial", "demo:vault-L1", "--generations", "2", "--population", "4", "--no-progress",

@@ -73,6 +73,9 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
     if generations < 1 or (optimizer != "nelder-mead" and population < 2):
         raise InputError("<command line>", "--generations/--population", "need at least 1 generation and a "
                          "population of at least 2")
+    if optimizer == "cmaes" and space.size < 2:
+        raise InputError("<command line>", "--optimizer", "cmaes needs at least 2 parameters (the cma library "
+                         "does not do one dimension); use nelder-mead or ga")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     meta = {"optimizer": optimizer, "seed": int(seed), "generations": int(generations),

@@ -40,7 +40,10 @@ def history_columns(result) -> dict[str, np.ndarray]:
 
 
 def _meta(result) -> dict:
-    return {"model": result.model_number, "vault": result.vault, "data_origin": result.data_origin,
+    coordinates = {name: f"q_{name}" for name in result.index.coordinates}
+    linear = [n for n in result.index.coordinates if n.endswith(("_x", "_y"))]  # slides (m); the rest rotate (rad)
+    return {"kind": "landing", "model": result.model_number, "vault": result.vault, "data_origin": result.data_origin,
+            "coordinates": coordinates, "coordinates_linear": linear,
             "jrf": "bone-on-bone at ankle, knee, hip" if result.model_number == 3 else "net joint reaction",
             "units": "SI; angles in degrees; q_/qd_ columns in the model's coordinates (m, rad)",
             "generated_by": "handspring simulate landing"}

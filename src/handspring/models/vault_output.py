@@ -59,9 +59,10 @@ def history_columns(result) -> dict[str, np.ndarray]:
 
 
 def _meta(result) -> dict:
-    return {"trial": result.trial_name, "data_origin": result.trial_origin, "friction": result.friction,
-            "friction_state_codes": {str(k): v for k, v in STATE_LABEL.items()},
-            "units": "SI; angles in degrees", "generated_by": "handspring simulate vault"}
+    coordinates = {name: (f"{name}_deg" if name in ANGULAR else f"{name}_m") for name in result.index.coordinates}
+    return {"kind": "vault", "trial": result.trial_name, "data_origin": result.trial_origin,
+            "friction": result.friction, "friction_state_codes": {str(k): v for k, v in STATE_LABEL.items()},
+            "coordinates": coordinates, "units": "SI; angles in degrees", "generated_by": "handspring simulate vault"}
 
 
 def save_histories(result, path: str | Path, overwrite: bool = False) -> Path:

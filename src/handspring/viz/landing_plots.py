@@ -72,3 +72,19 @@ def plot_landing(results, path: str | Path, measured=None, origin: str | None = 
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+class LandingColumns:
+    """A saved landing result (``--save``) with the attributes :func:`plot_landing` reads."""
+
+    def __init__(self, cols: dict, meta: dict):
+        self.t = cols["time_s"]
+        self.vgrf, self.hgrf = cols["vgrf_N"], cols["hgrf_N"]
+        self.angles = {k[: -len("_angle_deg")]: v for k, v in cols.items() if k.endswith("_angle_deg")}
+        self.jrf = {k[: -len("_jrf_N")]: v for k, v in cols.items() if k.endswith("_jrf_N")}
+        self.bending_moment = {k[: -len("_bending_moment_Nm")]: v for k, v in cols.items()
+                               if k.endswith("_bending_moment_Nm")}
+        self.model_number = int(meta.get("model", 0))
+        self.vault = str(meta.get("vault", "?"))
+        self.data_origin = str(meta.get("data_origin", "unknown"))
+

@@ -11,9 +11,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from handspring.models.vault_output import fingertip_tangential  # noqa: E402
-
 PHASE_COLOURS = {"slide": "#fde2b4", "stick": "#b9d7ea", "flight": "#ffffff"}
+
+
+STATE_NAMES = {0: "flight", 1: "slide", 2: "stick", 3: "slide"}
 
 
 def _shade(ax, phases):
@@ -22,19 +23,39 @@ def _shade(ax, phases):
             ax.axvspan(p["t_start"] * 1e3, p["t_end"] * 1e3, color=PHASE_COLOURS[p["state"]], lw=0, zorder=0)
 
 
+def phases_from_codes(t, codes) -> list:
+    """Friction phases from the sampled ``friction_state`` column (codes of vault_output)."""
+    phases = []
+    for ti, code in zip(t, codes):
+        state = STATE_NAMES.get(int(round(code)), "flight")
+        if phases and phases[-1]["state"] == state:
+            phases[-1]["t_end"] = float(ti)
+        else:
+            if phases:
+                phases[-1]["t_end"] = float(ti)
+            phases.append({"state": state, "t_start": float(ti), "t_end": float(ti)})
+    return phases
+
+
 def plot_vault_contact(result, path: str | Path, measured=None) -> Path:
     """Write the contact-phase figure of a :class:`VaultResult` to ``path``.
 
     ``measured``: optional dict of measured histories (trial) drawn dashed.
     """
-    h = result.histories
-    t = h.t * 1e3
-    idx = result.index
+    from handspring.models.vault_output import history_columns
+
+    return plot_vault_columns(history_columns(result), list(result.index.contacts), path, measured,
+                              result.trial_name, result.trial_origin, result.friction, result.phases)
+
+
+def plot_vault_columns(cols: dict, contacts, path, measured=None, trial="?", origin="unknown", friction="?",
+                       phases=None) -> Path:
+    """The same figure from saved history columns (``handspring plot``)."""
+    t = cols["time_s"] * 1e3
     fig, axes = plt.subplots(4, 1, figsize=(7.5, 9.0), sharex=True, constrained_layout=True)
-    table = np.degrees(h.q[:, idx.coord("table_angle")])
-    axes[0].plot(t, table, color="k", label="simulation")
+    axes[0].plot(t, cols["table_angle_deg"], color="k", label="simulation")
     axes[0].set_ylabel("table angle (°)")
-    axes[1].plot(t, fingertip_tangential(result) * 1e3, color="k")
+    axes[1].plot(t, cols["fingertip_tangential_displacement_m"] * 1e3, color="k")
     axes[1].set_ylabel("fingertip tangential\ndisplacement (mm)")
     if measured is not None:
         mt = measured["time"] * 1e3
@@ -43,20 +64,25 @@ def plot_vault_contact(result, path: str | Path, measured=None) -> Path:
         if "fingertip_tangential" in measured:
             axes[1].plot(mt, measured["fingertip_tangential"] * 1e3, "k--", lw=0.8)
         axes[0].legend(loc="best", fontsize=8)
-    for i, name in enumerate(idx.contacts):
-        axes[2].plot(t, h.fn[:, i], lw=1.0, label=name.replace("_", " "))
-        axes[3].plot(t, h.ft[:, i], lw=1.0, label=name.replace("_", " "))
-    axes[2].plot(t, h.fn.sum(axis=1), "k", lw=1.4, label="total")
-    axes[3].plot(t, h.ft.sum(axis=1), "k", lw=1.4, label="total")
+    fn = np.zeros_like(t)
+    ft = np.zeros_like(t)
+    for name in contacts:
+        axes[2].plot(t, cols[f"{name}_normal_force_N"], lw=1.0, label=name.replace("_", " "))
+        axes[3].plot(t, cols[f"{name}_tangential_force_N"], lw=1.0, label=name.replace("_", " "))
+        fn = fn + cols[f"{name}_normal_force_N"]
+        ft = ft + cols[f"{name}_tangential_force_N"]
+    axes[2].plot(t, fn, "k", lw=1.4, label="total")
+    axes[3].plot(t, ft, "k", lw=1.4, label="total")
     axes[2].set_ylabel("normal force (N)")
     axes[3].set_ylabel("tangential force (N)\n(+ forwards)")
     axes[2].legend(loc="upper right", fontsize=8, ncol=2)
     axes[3].set_xlabel("time (ms)")
+    phases = phases if phases is not None else phases_from_codes(cols["time_s"], cols["friction_state"])
     for ax in axes:
-        _shade(ax, result.phases)
+        _shade(ax, phases)
         ax.grid(alpha=0.3)
-    origin = "GENERATED demonstration data" if result.trial_origin == "generated" else "recorded data"
-    fig.suptitle(f"Table contact, trial {result.trial_name} ({origin}); {result.friction} friction\n"
+    label = "GENERATED demonstration data" if origin == "generated" else f"{origin} data"
+    fig.suptitle(f"Table contact, trial {trial} ({label}); {friction} friction\n"
                  "shaded: slide (orange), stick (blue)", fontsize=10)
     path = Path(path)
     fig.savefig(path, dpi=120)

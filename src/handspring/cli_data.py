@@ -1,0 +1,172 @@
+"""Data in and out: ``handspring trials``, ``handspring export``, ``handspring plot``, ``handspring report``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from handspring.errors import InputError
+
+trials_app = typer.Typer(help="Inspect and regenerate trials.", no_args_is_help=True)
+console = Console()
+err_console = Console(stderr=True)
+
+
+def _fail(exc: Exception, code: int = 2):
+    from rich.markup import escape
+
+    err_console.print("[bold red]error:[/] " + escape(str(exc)))
+    raise typer.Exit(code)
+
+
+def _refuse(path: Path, force: bool) -> None:
+    if path.exists() and not force:
+        raise InputError(path, "(output)", "exists; pass --force to overwrite")
+
+
+def load_any_trial(spec: str):
+    """A vault or landing trial from a path or demo:NAME: ("vault"|"landing", trial)."""
+    from handspring.tomlfiles import read_toml
+    from handspring.trials.landing_trial import load_landing_trial, resolve_landing_trial
+    from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+
+    if spec.startswith("demo:landing-"):
+        return "landing", load_landing_trial(resolve_landing_trial(spec))
+    if spec.startswith("demo:"):
+        return "vault", load_vault_trial(resolve_trial(spec))
+    kind = read_toml(spec).get("trial", {}).get("kind")
+    if kind == "landing":
+        return "landing", load_landing_trial(spec)
+    return "vault", load_vault_trial(resolve_trial(spec))
+
+
+@trials_app.command("show")
+def trials_show_cmd(trial: str = typer.Argument(..., help="trial TOML file or demo:NAME")):
+    """Summarise a trial: origin, sampling, initial conditions and measured quantities."""
+    try:
+        kind, t = load_any_trial(trial)
+    except InputError as exc:
+        _fail(exc)
+    table = Table(title=f"{kind} trial {t.name}", show_header=False)
+    table.add_column("field")
+    table.add_column("value")
+    origin = "GENERATED demonstration data (not recorded)" if t.origin == "generated" else t.origin
+    table.add_row("origin", origin)
+    table.add_row("description", t.description)
+    if kind == "vault":
+        import numpy as np
+
+        time = np.asarray(t.time)
+        table.add_row("kinematics", f"{time.size} samples, {time[0]:.3f} to {time[-1]:.3f} s "
+                      f"({1 / np.median(np.diff(time)):.0f} Hz): {', '.join(t.joint_angles)}")
+        ini = t.initial
+        table.add_row("initial", f"t = {ini.time} s, CoM ({ini.com_position[0]:.3f}, {ini.com_position[1]:.3f}) m, "
+                      f"v ({ini.com_velocity[0]:.2f}, {ini.com_velocity[1]:.2f}) m/s, trunk "
+                      f"{np.degrees(ini.trunk_angle):.1f}°")
+        table.add_row("measured histories", ", ".join(t.measured_histories) or "none")
+        if t.measured is not None:
+            for k, v in t.measured.model_dump().items():
+                if v is not None:
+                    table.add_row(f"measured {k}", str(np.round(np.asarray(v, float), 5).tolist()))
+    else:
+        import numpy as np
+
+        table.add_row("vault", t.vault)
+        table.add_row("forces", f"{t.force_time.size} samples to {t.force_time[-1]:.3f} s "
+                      f"({1 / np.median(np.diff(t.force_time)):.0f} Hz); peak VGRF {t.vgrf.max():.0f} N, "
+                      f"HGRF {t.hgrf.min():.0f} to {t.hgrf.max():.0f} N")
+        table.add_row("kinematics", f"{t.kinematics_time.size} samples "
+                      f"({1 / np.median(np.diff(t.kinematics_time)):.0f} Hz): {', '.join(t.angles)}")
+        for a, v in t.angles.items():
+            table.add_row(f"{a} angle", f"{v[0]:.1f}° to {v[-1]:.1f}° (range {np.ptp(v):.1f}°)")
+    console.print(table)
+
+
+@trials_app.command("make-demo")
+def trials_make_demo_cmd(out: Path = typer.Option(..., help="directory for the regenerated demo trials"),
+                         force: bool = typer.Option(False, help="overwrite existing files")):
+    """Regenerate the demonstration trials (GENERATED) from their documented scripts."""
+    from handspring.trials import demo_landing, demo_vault
+
+    try:
+        for name in (*demo_vault.DEMOS, *demo_landing.DEMOS):
+            _refuse(out / f"{name}.toml", force)
+    except InputError as exc:
+        _fail(exc)
+    paths = demo_vault.generate(out) + demo_landing.generate(out)
+    for p in paths:
+        console.print(f"wrote {p}")
+    console.print("[bold yellow]these trials are GENERATED demonstration data, not recorded performances[/]")
+
+
+def export_cmd(result: Path = typer.Argument(..., help="a result saved with --save (.npz or .csv)"),
+               out: Path = typer.Option(..., help="output: .csv, .npz, .parquet or .mot (OpenSim motion)"),
+               force: bool = typer.Option(False, help="overwrite an existing file")):
+    """Export a saved result to CSV, Parquet or an OpenSim motion file."""
+    from handspring.export.opensim_mot import write_mot
+    from handspring.export.results import load_result
+    from handspring.export.tables import write_table
+
+    try:
+        _refuse(out, force)
+        saved = load_result(result)
+        if out.suffix == ".mot":
+            coords = saved.coordinates_for_motion()
+            write_mot(out, saved.columns["time_s"], {k: v for k, (v, _) in coords.items()},
+                      name=f"handspring {saved.kind} ({saved.data_origin})")
+        else:
+            write_table(out, saved.columns, saved.meta, overwrite=True)
+    except InputError as exc:
+        _fail(exc)
+    console.print(f"wrote {out} ({saved.kind}; data origin: {saved.data_origin})")
+
+
+def plot_cmd(result: Path = typer.Argument(..., help="a result saved with --save (.npz or .csv)"),
+             out: Path = typer.Option(..., help="figure file (.png, .pdf, .svg)"),
+             vs: str | None = typer.Option(None, help="trial to draw beside the result (TOML or demo:NAME)"),
+             force: bool = typer.Option(False, help="overwrite an existing file")):
+    """Draw the paper's figures for a saved vault or landing result."""
+    from handspring.export.results import load_result
+
+    try:
+        _refuse(out, force)
+        saved = load_result(result)
+        trial = load_any_trial(vs)[1] if vs else None
+        if saved.kind == "vault":
+            from handspring.viz.plots import plot_vault_columns
+
+            contacts = [k[: -len("_normal_force_N")] for k in saved.columns if k.endswith("_normal_force_N")]
+            measured = dict(trial.measured_histories, time=trial.time) if trial is not None else None
+            origin = trial.origin if trial is not None else saved.meta.get("data_origin", "unknown")
+            plot_vault_columns(saved.columns, contacts, out, measured, saved.meta.get("trial", "?"), origin,
+                               saved.meta.get("friction", "?"))
+        else:
+            from handspring.viz.landing_plots import LandingColumns, plot_landing
+
+            series = None
+            if trial is not None:
+                series = {"time": trial.force_time, "vgrf": trial.vgrf, "hgrf": trial.hgrf,
+                          "angle_time": trial.kinematics_time, "trunk_angle": trial.angles["trunk"],
+                          **{f"{a}_angle": trial.angles[a] for a in ("ankle", "knee", "hip", "shoulder")}}
+            label = None if trial is None else f"vs trial {trial.name}: " + (
+                "GENERATED demonstration data" if trial.origin == "generated" else "recorded data")
+            plot_landing(LandingColumns(saved.columns, saved.meta), out, series, label)
+    except InputError as exc:
+        _fail(exc)
+    console.print(f"wrote {out}")
+
+
+def report_cmd(directory: Path = typer.Argument(..., help="a simulation, match or reproduce directory"),
+               out: Path | None = typer.Option(None, help="HTML file (default: DIR/report.html)"),
+               force: bool = typer.Option(False, help="overwrite an existing report")):
+    """Write one self-contained HTML page: figures, parameter and score tables, run times, versions, origin."""
+    from handspring.report import build_report
+
+    try:
+        path = build_report(directory, out, overwrite=force)
+    except InputError as exc:
+        _fail(exc)
+    console.print(f"wrote {path}")

@@ -1,0 +1,1 @@
+"""Exports of saved results: CSV, Parquet and OpenSim motion (.mot) files."""
