@@ -22,12 +22,13 @@ from handspring.cli_matching import evaluate_app, match_app, reproduce_app  # no
 app.add_typer(match_app, name="match")
 app.add_typer(evaluate_app, name="evaluate")
 app.add_typer(reproduce_app, name="reproduce")
-from handspring.cli_data import export_cmd, plot_cmd, report_cmd, trials_app  # noqa: E402
+from handspring.cli_data import animate_cmd, export_cmd, plot_cmd, report_cmd, trials_app  # noqa: E402
 
 app.add_typer(trials_app, name="trials")
 app.command("export")(export_cmd)
 app.command("plot")(plot_cmd)
 app.command("report")(report_cmd)
+app.command("animate")(animate_cmd)
 console = Console()
 err_console = Console(stderr=True)
 

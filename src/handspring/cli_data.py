@@ -170,3 +170,25 @@ def report_cmd(directory: Path = typer.Argument(..., help="a simulation, match o
     except InputError as exc:
         _fail(exc)
     console.print(f"wrote {path}")
+
+
+def animate_cmd(result: Path = typer.Argument(..., help="a result saved with --save (.npz or .csv)"),
+                out: Path = typer.Option(..., help="animation file: .gif (or .mp4 with ffmpeg)"),
+                sequence_out: Path | None = typer.Option(None, "--sequence", help="also write a graphics sequence "
+                                                         "(PNG, stick figures left to right)"),
+                force: bool = typer.Option(False, help="overwrite existing files")):
+    """Animate the stick figure, the surface and the contact force of a saved result."""
+    from handspring.export.results import load_result
+    from handspring.viz.animation import animate, sequence
+
+    try:
+        for p in (out, sequence_out):
+            if p is not None:
+                _refuse(p, force)
+        saved = load_result(result)
+        animate(saved.columns, saved.meta, out)
+        if sequence_out is not None:
+            sequence(saved.columns, saved.meta, sequence_out)
+    except InputError as exc:
+        _fail(exc)
+    console.print(f"wrote {out}" + (f" and {sequence_out}" if sequence_out else ""))

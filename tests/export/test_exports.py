@@ -98,3 +98,22 @@ def test_trials_show_and_make_demo(tmp_path):
     assert res.exit_code == 2 and "--force" in res.output
     res = runner.invoke(app, ["trials", "show", "demo:nothing"])
     assert res.exit_code == 2 and "unknown demo" in res.output
+
+
+@pytest.mark.parametrize("name", ["v.npz", "l.npz"])
+def test_animate_writes_a_gif_with_frames_and_a_sequence(saved, tmp_path, name):
+    from matplotlib.image import imread
+    from PIL import Image
+
+    gif, seq = tmp_path / "a.gif", tmp_path / "s.png"
+    res = runner.invoke(app, ["animate", str(saved / name), "--out", str(gif), "--sequence", str(seq)])
+    assert res.exit_code == 0, res.output
+    with Image.open(gif) as im:
+        assert im.n_frames >= 20  # one frame per 4 ms of a 100-200 ms contact
+        first = np.asarray(im.convert("L"), float)
+        im.seek(im.n_frames - 1)
+        last = np.asarray(im.convert("L"), float)
+    assert first.std() > 5 and np.abs(first - last).mean() > 0.1  # drawn, and the figure moves
+    assert imread(seq)[..., :3].std() > 0.05
+    res = runner.invoke(app, ["animate", str(saved / name), "--out", str(tmp_path / "a.avi")])
+    assert res.exit_code == 2 and ".gif" in res.output

@@ -18,7 +18,11 @@ from handspring.engine.data import (
     CT_S,
     CT_VN,
     CT_VT,
+    CT_X,
+    CT_Y,
     FR_ANGLE,
+    FR_X,
+    FR_Y,
     FRI_HOLD,
     FRI_VT,
     GEN_Q,
@@ -34,10 +38,12 @@ from handspring.engine.loads import joint_reactions
 
 @kernel
 def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, gap, cs, vn, vt, fn, ft,
-                     fr_vt, fr_hold, com, ang_mom, reactions, frame_angle, actuator):
+                     fr_vt, fr_hold, com, ang_mom, reactions, frame_angle, actuator, frame_xy, contact_xy):
     """Fill the output arrays (first axis: sample) for the first ``n_valid`` samples.
 
-    ``frame_angle``: world angle of every frame (rad); ``actuator``: the
+    ``frame_angle``: world angle of every frame (rad); ``frame_xy``: world
+    position of every frame origin (m); ``contact_xy``: world position
+    of every contact point (m); ``actuator``: the
     actuator table (net, extensor and flexor torques, contractile velocities;
     see :class:`handspring.engine.data.Data`).
     ``group``: frames whose CoM (m, m/s) and angular momentum about that CoM
@@ -61,6 +67,12 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
         copy_into(fr_vt[s], data.friction[:, FRI_VT])
         copy_into(fr_hold[s], data.friction[:, FRI_HOLD])
         copy_into(frame_angle[s], data.frame[:, FR_ANGLE])
+        for k in range(nf):
+            frame_xy[s, k, 0] = data.frame[k, FR_X]
+            frame_xy[s, k, 1] = data.frame[k, FR_Y]
+        for i in range(model.n_contact):
+            contact_xy[s, i, 0] = data.contact[i, CT_X]
+            contact_xy[s, i, 1] = data.contact[i, CT_Y]
         for i in range(model.n_actuator):
             copy_into(actuator[s, i], data.actuator[i])
         x, yy, vx, vy, _, h = group_momentum(model, data, group)

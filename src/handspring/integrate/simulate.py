@@ -219,6 +219,8 @@ class Histories:
     reactions: np.ndarray  # (n, n_frame, 3): force x, y (N) and moment (N·m) each joint transmits
     angular_momentum: np.ndarray  # (n,) about the group CoM
     frame_angle: np.ndarray  # (n, n_frame) world angle of every frame (rad)
+    frame_xy: np.ndarray  # (n, n_frame, 2) world position of every frame origin (m)
+    contact_xy: np.ndarray  # (n, n_contact, 2) world position of every contact point (m)
     actuator: np.ndarray  # (n, n_actuator, 5) net torque (N·m), extensor and flexor torques (N·m, one
     #                       generator), contractile velocities (°/s); see engine.data.Data.actuator
     mode: np.ndarray
@@ -234,12 +236,14 @@ def evaluate(model: Model, t, y, mode, group_frames) -> Histories:
     out = dict(q=z((n, nf)), qd=z((n, nf)), qdd=z((n, nf)), tau=z((n, nf)), gap=z((n, nc)), s=z((n, nc)), vn=z((n, nc)),
                vt=z((n, nc)), fn=z((n, nc)), ft=z((n, nc)), friction_vt=z((n, nr)), friction_hold=z((n, nr)),
                com=z((n, 4)), angular_momentum=z(n), reactions=z((n, nf, 3)), frame_angle=z((n, nf)),
-               actuator=z((n, model.n_actuator, 5)))
+               actuator=z((n, model.n_actuator, 5)), frame_xy=z((n, nf, 2)),
+               contact_xy=z((n, nc, 2)))
     data = make_data(model)
     status = evaluate_samples(model, data, t, y, mode, n, np.asarray(group_frames, np.int64), out["q"], out["qd"],
                               out["qdd"], out["tau"], out["gap"], out["s"], out["vn"], out["vt"], out["fn"], out["ft"],
                               out["friction_vt"], out["friction_hold"], out["com"], out["angular_momentum"],
-                              out["reactions"], out["frame_angle"], out["actuator"])
+                              out["reactions"], out["frame_angle"], out["actuator"], out["frame_xy"],
+                              out["contact_xy"])
     if status != 0:
         raise SimulationError(float(t[0]) if n else 0.0, f"output evaluation failed with status {status}")
     return Histories(t=t, mode=mode, **out)

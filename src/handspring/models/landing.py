@@ -66,8 +66,10 @@ from handspring.spec import (
     TwoStateFriction,
     compile_model,
 )
+from handspring.viz.stick import stick_columns
 
 MODELS = (1, 2, 3)
+SKELETON = tuple(b for b in GYMNAST_BODIES if not b.endswith("_wobble"))
 DURATION = 0.100  # s simulated after touchdown (paper)
 FRICTION_NAME = "foot_friction"
 MUSCLE_JOINTS = ("ankle", "knee", "hip")  # Model 3's lumped muscles; the shoulder keeps its generator
@@ -325,6 +327,7 @@ class LandingResult:
     index: object = field(default=None, repr=False)
     data_origin: str = "simulated (model only; no recorded data)"
     comparison: dict | None = None  # score against a trial (models.landing_score), when one was given
+    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of viz.stick
 
     def summary(self) -> dict:
         """JSON-ready peaks (``handspring simulate landing --json``)."""
@@ -398,5 +401,5 @@ def landing_result(setup: LandingSetup, traj, hist: Histories) -> LandingResult:
         model_number=setup.model_number, vault=setup.vault, t=traj.t, vgrf=vgrf, hgrf=d * hgrf, angles=angles,
         jrf=jrf, bending_moment=bending, joint_torque={j: hist.actuator[:, i, ACTD_TORQUE] for i, j in enumerate(index.actuators)},
         n_steps=traj.n_steps, n_rhs=traj.n_rhs, wall_time_s=traj.wall_time_s, switches=switches, histories=hist,
-        index=index,
+        index=index, stick=stick_columns(setup.model, index, hist, SKELETON),
     )

@@ -36,6 +36,10 @@ def history_columns(result) -> dict[str, np.ndarray]:
         cols[f"qd_{name}"] = h.qd[:, k]
     cols["com_x_m"], cols["com_y_m"] = h.com[:, 0], h.com[:, 1]
     cols["com_vx_m_s"], cols["com_vy_m_s"] = h.com[:, 2], h.com[:, 3]
+    stick, segments = result.stick
+    cols.update(stick)
+    for i, name in enumerate(idx.contacts):
+        cols[f"{name}_x_m"], cols[f"{name}_y_m"] = h.contact_xy[:, i, 0], h.contact_xy[:, i, 1]
     return cols
 
 
@@ -46,7 +50,7 @@ def _meta(result) -> dict:
             "coordinates": coordinates, "coordinates_linear": linear,
             "jrf": "bone-on-bone at ankle, knee, hip" if result.model_number == 3 else "net joint reaction",
             "units": "SI; angles in degrees; q_/qd_ columns in the model's coordinates (m, rad)",
-            "generated_by": "handspring simulate landing"}
+            "stick_segments": result.stick[1], "generated_by": "handspring simulate landing"}
 
 
 def save_histories(result, path: str | Path, overwrite: bool = False) -> Path:

@@ -43,6 +43,7 @@ from handspring.spec import (
     TwoStateFriction,
     compile_model,
 )
+from handspring.viz.stick import stick_columns
 
 FRICTION_NAME = "hand_friction"
 DRIVEN_JOINTS = ("wrist", "shoulder", "hip", "knee")
@@ -225,6 +226,7 @@ class VaultResult:
     wall_time_s: float
     histories: Histories
     index: object = field(repr=False)
+    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of viz.stick
 
     def summary(self) -> dict:
         """The JSON-ready summary (``handspring simulate vault --json``)."""
@@ -273,6 +275,7 @@ def _result(setup, traj, hist) -> VaultResult:
         touchdown_time=touchdown, takeoff=takeoff, contact_time=traj.t_final - touchdown,
         phases=friction_phases(traj, switches), switches=switches, n_steps=traj.n_steps, n_rhs=traj.n_rhs,
         wall_time_s=traj.wall_time_s, histories=hist, index=index,
+        stick=stick_columns(model, index, hist, GYMNAST_BODIES),
     )
 
 

@@ -55,6 +55,11 @@ def history_columns(result) -> dict[str, np.ndarray]:
     cols["com_x_m"], cols["com_y_m"] = h.com[:, 0], h.com[:, 1]
     cols["com_vx_m_s"], cols["com_vy_m_s"] = h.com[:, 2], h.com[:, 3]
     cols["angular_momentum_kg_m2_s"] = h.angular_momentum
+    stick, segments = result.stick
+    cols.update(stick)
+    h = result.histories
+    for i, name in enumerate(result.index.contacts):
+        cols[f"{name}_x_m"], cols[f"{name}_y_m"] = h.contact_xy[:, i, 0], h.contact_xy[:, i, 1]
     return cols
 
 
@@ -62,7 +67,8 @@ def _meta(result) -> dict:
     coordinates = {name: (f"{name}_deg" if name in ANGULAR else f"{name}_m") for name in result.index.coordinates}
     return {"kind": "vault", "trial": result.trial_name, "data_origin": result.trial_origin,
             "friction": result.friction, "friction_state_codes": {str(k): v for k, v in STATE_LABEL.items()},
-            "coordinates": coordinates, "units": "SI; angles in degrees", "generated_by": "handspring simulate vault"}
+            "coordinates": coordinates, "units": "SI; angles in degrees", "stick_segments": result.stick[1],
+            "generated_by": "handspring simulate vault"}
 
 
 def save_histories(result, path: str | Path, overwrite: bool = False) -> Path:
