@@ -192,3 +192,42 @@ def animate_cmd(result: Path = typer.Argument(..., help="a result saved with --s
     except InputError as exc:
         _fail(exc)
     console.print(f"wrote {out}" + (f" and {sequence_out}" if sequence_out else ""))
+
+
+@trials_app.command("import")
+def trials_import_cmd(
+    source: Path = typer.Argument(..., help="joint angles: .csv (time_s, <joint>_deg), .mot/.sto, or .c3d markers"),
+    template: str = typer.Option(..., help="vault trial giving the initial state and measurements (TOML or demo:NAME)"),
+    out: Path = typer.Option(..., help="the new trial (TOML; its CSV is written beside it)"),
+    smooth: str = typer.Option("gcv", help="gcv (quintic, Woltring's GCV) | none (keep the samples)"),
+    mapping: str | None = typer.Option(None, "--map", help="column or marker renames, e.g. 'r_knee=knee,RSHO=shoulder'"),
+    origin: str = typer.Option("recorded", help="recorded | generated: where the imported data came from"),
+    forward: str = typer.Option("X", help="C3D axis pointing forward"),
+    up: str = typer.Option("Z", help="C3D axis pointing up"),
+    force: bool = typer.Option(False, help="overwrite existing files"),
+):
+    """Build a vault trial from lab joint angles (CSV, OpenSim .mot/.sto, C3D markers) and a template trial."""
+    from rich.progress import Progress
+
+    from handspring.trials.import_trial import import_vault_trial
+
+    try:
+        _refuse(out, force)
+        names = dict(pair.split("=", 1) for pair in mapping.split(",")) if mapping else None
+        with Progress(transient=True, console=console) as bar:
+            task = bar.add_task("smoothing joint angles (GCV)", total=4)
+            trial, report = import_vault_trial(source, template, smooth, names, origin, forward, up,
+                                               lambda: bar.advance(task))
+        from handspring.trials.vault_trial import save_vault_trial
+
+        save_vault_trial(trial, out, overwrite=force)
+    except InputError as exc:
+        _fail(exc)
+    t = Table(title=f"imported {source.name} → {out.name} ({origin} data)")
+    for col in ("joint", "samples", "GCV noise SD (°)", "degrees of freedom"):
+        t.add_column(col, justify="left" if col == "joint" else "right")
+    for joint, r in report.items():
+        t.add_row(joint, str(r["samples"]), f"{r['noise_sd_deg']:.3f}" if r["noise_sd_deg"] is not None else "-",
+                  f"{r['dof']:.1f}" if r["dof"] is not None else "-")
+    console.print(t)
+    console.print(f"wrote {out}")

@@ -1,0 +1,138 @@
+"""Joint-angle time histories from the lab's files: CSV, OpenSim .mot/.sto, C3D markers.
+
+* CSV: a ``time_s`` column and ``<joint>_deg`` columns (``#`` comment lines
+  allowed).
+* OpenSim .mot/.sto: ``time`` and one column per coordinate; ``inDegrees=no``
+  files are converted; ``mapping`` {column: joint} renames columns.
+* C3D (``ezc3d``): marker trajectories; the vault's planar joint angles are
+  computed from markers at the segment end points (:func:`vault_angles_from_markers`).
+
+The vault chain and signs (as docs/models/vault.md and docs/trials.md): the
+segments, each directed away from the hands, are palm (knuckle → wrist), arm
+(wrist → shoulder), trunk (shoulder → hip), thigh (hip → knee) and shank
+(knee → ankle); a joint angle is 180° plus the counter-clockwise rotation of
+the segment farther from the hands relative to the nearer one, in the
+sagittal plane seen with x forward and y up (C3D axes ``forward`` and ``up``,
+default X and Z), wrapped to [0°, 360°). The marker trunk is the straight
+shoulder–hip line: the model's trunk flexion f(θ_H) is not measured.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from handspring.errors import InputError
+
+VAULT_MARKERS = ("knuckle", "wrist", "shoulder", "hip", "knee", "ankle")
+VAULT_JOINTS = ("wrist", "shoulder", "hip", "knee")
+_CHAIN = (("knuckle", "wrist"), ("wrist", "shoulder"), ("shoulder", "hip"), ("hip", "knee"), ("knee", "ankle"))
+
+
+def read_csv_angles(path) -> tuple[np.ndarray, dict]:
+    path = Path(path)
+    lines = [ln for ln in path.read_text(encoding="utf-8-sig").splitlines() if ln.strip() and not ln.startswith("#")]
+    if not lines:
+        raise InputError(path, "header", "missing header row")
+    names = [c.strip() for c in lines[0].split(",")]
+    if "time_s" not in names:
+        raise InputError(path, "column time_s", "missing column")
+    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    angles = {n[: -len("_deg")]: data[:, i] for i, n in enumerate(names) if n.endswith("_deg")}
+    if not angles:
+        raise InputError(path, "columns", "no <joint>_deg columns")
+    return data[:, names.index("time_s")], angles
+
+
+def read_mot_angles(path, mapping: dict | None = None) -> tuple[np.ndarray, dict]:
+    from handspring.export.opensim_mot import read_mot
+
+    time, cols, fields = read_mot(path)
+    in_degrees = fields.get("inDegrees", "yes").strip().lower() == "yes"
+    out = {}
+    for name, values in cols.items():
+        joint = (mapping or {}).get(name, name)
+        out[joint] = values if in_degrees else np.degrees(values)
+    return time, out
+
+
+def segment_angles(markers: dict) -> dict:
+    """World direction (rad) of every vault chain segment from (n, 2) marker arrays."""
+    out = {}
+    for a, b in _CHAIN:
+        d = markers[b] - markers[a]
+        out[(a, b)] = np.arctan2(d[:, 1], d[:, 0])
+    return out
+
+
+def vault_angles_from_markers(markers: dict) -> dict:
+    """θ_W, θ_S, θ_H, θ_K (degrees) from planar (n, 2) marker positions (see the module docstring)."""
+    missing = [m for m in VAULT_MARKERS if m not in markers]
+    if missing:
+        raise InputError("<markers>", "labels", f"missing markers {missing} (need {', '.join(VAULT_MARKERS)})")
+    seg = list(segment_angles(markers).values())
+    return {joint: np.mod(180.0 + np.degrees(seg[i + 1] - seg[i]), 360.0) for i, joint in enumerate(VAULT_JOINTS)}
+
+
+def read_c3d_markers(path, labels: dict | None = None, forward: str = "X", up: str = "Z") -> tuple[np.ndarray, dict]:
+    """(time s, {marker: (n, 2) m}) in the sagittal plane from a C3D file (ezc3d)."""
+    import ezc3d
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, "(file)", "no such file")
+    c3d = ezc3d.c3d(str(path))
+    names = list(c3d["parameters"]["POINT"]["LABELS"]["value"])
+    rate = float(c3d["parameters"]["POINT"]["RATE"]["value"][0])
+    units = str(c3d["parameters"]["POINT"].get("UNITS", {"value": ["mm"]})["value"][0]).strip().lower()
+    scale = {"mm": 1e-3, "m": 1.0, "cm": 1e-2}.get(units)
+    if scale is None:
+        raise InputError(path, "POINT:UNITS", f"unknown unit {units!r} (expected mm, cm or m)")
+    axes = {"X": 0, "Y": 1, "Z": 2}
+    if forward not in axes or up not in axes or forward == up:
+        raise InputError(path, "axes", f"forward and up must be two different of X, Y, Z (got {forward}, {up})")
+    points = c3d["data"]["points"]  # (4, n_markers, n_frames)
+    labels = labels or {}
+    out = {}
+    for i, name in enumerate(names):
+        key = labels.get(name, name).strip().lower()
+        out[key] = np.stack([points[axes[forward], i, :], points[axes[up], i, :]], axis=1) * scale
+    n = points.shape[2]
+    return np.arange(n) / rate, out
+
+
+def write_c3d_markers(path, time, markers: dict, forward_axis: int = 0, up_axis: int = 2) -> Path:
+    """Write planar (n, 2) marker trajectories (m) as a C3D file in mm (for tests and round trips)."""
+    import ezc3d
+
+    c3d = ezc3d.c3d()
+    names = list(markers)
+    n = len(time)
+    data = np.zeros((4, len(names), n))
+    for i, name in enumerate(names):
+        data[forward_axis, i, :] = markers[name][:, 0] * 1e3
+        data[up_axis, i, :] = markers[name][:, 1] * 1e3
+    data[3] = 1.0
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [1.0 / float(np.median(np.diff(time)))]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(names)
+    c3d["parameters"]["POINT"]["UNITS"]["value"] = ["mm"]
+    c3d["data"]["points"] = data
+    c3d.write(str(path))
+    return Path(path)
+
+
+def read_angles(path, mapping: dict | None = None, forward: str = "X", up: str = "Z") -> tuple[np.ndarray, dict]:
+    """Time (s) and joint angles (degrees) from a .csv, .mot/.sto or .c3d file."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, "(file)", "no such file")
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        return read_csv_angles(path)
+    if suffix in (".mot", ".sto"):
+        return read_mot_angles(path, mapping)
+    if suffix == ".c3d":
+        time, markers = read_c3d_markers(path, mapping, forward, up)
+        return time, vault_angles_from_markers(markers)
+    raise InputError(path, "(suffix)", "expected .csv, .mot, .sto or .c3d")
