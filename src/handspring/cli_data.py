@@ -186,7 +186,11 @@ def animate_cmd(result: Path = typer.Argument(..., help="a result saved with --s
             if p is not None:
                 _refuse(p, force)
         saved = load_result(result)
-        animate(saved.columns, saved.meta, out)
+        from rich.progress import Progress
+
+        with Progress(transient=True, console=console) as bar:
+            task = bar.add_task("rendering frames", total=None)
+            animate(saved.columns, saved.meta, out, progress=lambda i, n: bar.update(task, completed=i + 1, total=n))
         if sequence_out is not None:
             sequence(saved.columns, saved.meta, sequence_out)
     except InputError as exc:

@@ -58,8 +58,10 @@ def _surface(ax, cols, contacts, i, lo, hi):
     ax.plot([lo[0], hi[0]], [min(y, 0.0), min(y, 0.0)], color="0.55", lw=3, zorder=0)
 
 
-def animate(cols: dict, meta: dict, path, fps: int = 25, step_s: float = 0.004) -> Path:
-    """Write a GIF (or MP4 if ffmpeg is available) of the stick figure over time."""
+def animate(cols: dict, meta: dict, path, fps: int = 25, step_s: float = 0.004, progress=None) -> Path:
+    """Write a GIF (or MP4 if ffmpeg is available) of the stick figure over time.
+
+    ``progress(done, total)`` is called after every rendered frame."""
     segments = meta.get("stick_segments")
     if not segments:
         raise InputError(path, "stick_segments", "the result has no stick-figure points; re-run with --save")
@@ -92,9 +94,9 @@ def animate(cols: dict, meta: dict, path, fps: int = 25, step_s: float = 0.004) 
         if not FFMpegWriter.isAvailable():
             plt.close(fig)
             raise InputError(path, "(suffix)", "MP4 needs ffmpeg, which is not installed; write a .gif")
-        anim.save(path, writer=FFMpegWriter(fps=fps))
+        anim.save(path, writer=FFMpegWriter(fps=fps), progress_callback=progress)
     else:
-        anim.save(path, writer=PillowWriter(fps=fps))
+        anim.save(path, writer=PillowWriter(fps=fps), progress_callback=progress)
     plt.close(fig)
     return path
 
