@@ -45,7 +45,6 @@ class Data(NamedTuple):
     #                    external point forces on the frame: force x, y (N), moment about its
     #                    origin (N·m)
     frame_jac: np.ndarray  # (nf, 3, nf) rows vx, vy, ω of each frame origin; columns per colmap
-    point_jac: np.ndarray  # (3, nf) scratch: Jacobian of one point
     mats: np.ndarray  # (2, nf, nf): [0] mass matrix over the columns, [1] Cholesky scratch
     contact: np.ndarray  # (nc, 10) gap d (m, <0 penetration), v_n, v_t (m/s, relative to the
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
@@ -65,7 +64,7 @@ def make_data(model: Model) -> Data:
     frame[:, FR_COS] = 1.0
     return Data(
         gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)), frame=frame,
-        frame_jac=np.zeros((nf, 3, nf)), point_jac=np.zeros((3, nf)), mats=np.zeros((2, nf, nf)),
+        frame_jac=np.zeros((nf, 3, nf)), mats=np.zeros((2, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )
