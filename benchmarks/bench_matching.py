@@ -69,6 +69,38 @@ def vault_run(evaluator_name: str, generations: int, population: int) -> dict:
             "simulations_per_s": sims / wall, "best": r.score}
 
 
+def batch_throughput(population: int, repeats: int = 4) -> dict:
+    """Steady-state simulations per second of one population batch (workers started and warm)."""
+    import numpy as np
+
+    space = vault_space("two-state")
+    objective = VaultObjective(TRIALS, "two-state", space)
+    X = space.from_unit(np.random.default_rng(0).uniform(size=(population, space.size)))
+    rates = {}
+    for name in ("serial", "local-2", "dask"):
+        if name == "dask":
+            from distributed import Client, LocalCluster
+
+            cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = Client(cluster)
+            evaluator = DaskEvaluator(objective, client=client)
+        else:
+            evaluator = LocalEvaluator(objective, 2) if name == "local-2" else SerialEvaluator(objective)
+        try:
+            evaluator(X)  # warm-up: start workers, build models
+            start = time.perf_counter()
+            for _ in range(repeats):
+                evaluator(X)
+            rates[name] = repeats * population * len(TRIALS) / (time.perf_counter() - start)
+        finally:
+            evaluator.close()
+            if name == "dask":
+                client.close()
+                cluster.close()
+    return {"simulations_per_s": rates, "ratio_2_workers": rates["local-2"] / rates["serial"],
+            "ratio_dask_local": rates["dask"] / rates["local-2"]}
+
+
 def landing_run(iterations: int) -> dict:
     params = default_landing_parameters()
     space = landing_space(params, "forward")
@@ -101,6 +133,11 @@ def main(argv=None) -> None:
     results["ratio_dask_local"] = by["dask"]["simulations_per_s"] / by["local-2"]["simulations_per_s"]
     print(f"2 workers / 1: {results['ratio_2_workers']:.2f}x   Dask / local (2 workers): "
           f"{results['ratio_dask_local']:.2f}")
+    results["batch"] = batch_throughput(args.population)
+    b = results["batch"]
+    print("batch throughput (warm workers, population %d): %s sims/s; 2 workers / 1: %.2fx; Dask / local: %.2f"
+          % (args.population, {k: round(v, 1) for k, v in b["simulations_per_s"].items()}, b["ratio_2_workers"],
+             b["ratio_dask_local"]))
     if not args.skip_landing:
         results["landing"] = landing_run(args.landing_iterations)
         row = results["landing"]
