@@ -135,9 +135,9 @@ def main(argv=None) -> None:
           f"{results['ratio_dask_local']:.2f}")
     results["batch"] = batch_throughput(args.population)
     b = results["batch"]
-    print("batch throughput (warm workers, population %d): %s sims/s; 2 workers / 1: %.2fx; Dask / local: %.2f"
-          % (args.population, {k: round(v, 1) for k, v in b["simulations_per_s"].items()}, b["ratio_2_workers"],
-             b["ratio_dask_local"]))
+    rates = {k: round(v, 1) for k, v in b["simulations_per_s"].items()}
+    print(f"batch throughput (warm workers, population {args.population}): {rates} sims/s; "
+          f"2 workers / 1: {b['ratio_2_workers']:.2f}x; Dask / local: {b['ratio_dask_local']:.2f}")
     if not args.skip_landing:
         results["landing"] = landing_run(args.landing_iterations)
         row = results["landing"]
