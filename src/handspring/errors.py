@@ -23,6 +23,32 @@ class InputError(ValueError):
         super().__init__(f"{self.source}: field '{field}': {problem}")
 
 
+class InputErrors(InputError):
+    """Several input problems found in one pass; ``problems`` holds each :class:`InputError`.
+
+    Behaves as the first problem (``source``, ``field``, ``problem``) for code that
+    handles one; its message lists them all, one per line.
+    """
+
+    def __init__(self, problems):
+        self.problems = list(problems)
+        first = self.problems[0]
+        super().__init__(first.source, first.field, first.problem)
+        self.args = (f"{len(self.problems)} problems:\n" + "\n".join(f"  {p}" for p in self.problems),)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+def raise_collected(problems, limit: int = 50) -> None:
+    """Raise the collected problems: none → return, one → that InputError, more → InputErrors."""
+    if not problems:
+        return
+    if len(problems) == 1:
+        raise problems[0]
+    raise InputErrors(problems[:limit])
+
+
 class SimulationError(RuntimeError):
     """An integration could not proceed; says when (simulated time) and why."""
 

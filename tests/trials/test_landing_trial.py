@@ -112,3 +112,23 @@ def test_bad_toml_and_short_trial(tmp_path, demo):
         load_landing_trial(path)
     with pytest.raises(InputError, match="unknown demo landing"):
         resolve_landing_trial("demo:landing-XX")
+
+
+def test_every_problem_of_the_three_files_is_reported_at_once(tmp_path, demo):
+    """A wrong vault in the TOML, a NaN and a non-number in the kinematics and a missing force
+    column: one InputErrors lists all four, each with its file and field."""
+    from handspring.errors import InputErrors
+
+    path = _copy(tmp_path, demo)
+    path.write_text(path.read_text().replace('vault = "backward"', 'vault = "sideways"'))
+    kin, forces = path.with_name("t-kinematics.csv"), path.with_name("t-forces.csv")
+    kin.write_text(_set_cell(_set_cell(kin.read_text(), row=3, col=1, text="nan"), row=5, col=2, text="12x"))
+    forces.write_text(forces.read_text().replace("hgrf_N", "hgrf_kN"))
+    with pytest.raises(InputErrors) as exc:
+        load_landing_trial(path)
+    fields = [(p.source.split("/")[-1], p.field) for p in exc.value.problems]
+    assert ("t.toml", "trial.vault") in fields
+    assert ("t-kinematics.csv", "column ankle_deg, line 4") in fields
+    assert ("t-kinematics.csv", "column knee_deg, line 6") in fields
+    assert any(f[0] == "t-forces.csv" and "hgrf" in f[1] for f in fields)
+    assert str(exc.value).startswith(f"{len(fields)} problems:")

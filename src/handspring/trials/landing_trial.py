@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from handspring.errors import InputError
+from handspring.errors import InputError, raise_collected
 from handspring.tomlfiles import read_toml
 
 FORCE_COLUMNS = ("time_s", "vgrf_N", "hgrf_N")
@@ -76,25 +76,27 @@ def read_columns(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]
     if not rows:
         raise InputError(path, "header", "missing header row")
     header = [c.strip() for c in rows[0][1].split(",")]
-    for name in required:
-        if name not in header:
-            raise InputError(path, f"column {name}", f"missing column (header: {', '.join(header)})")
-    extra = [c for c in header if c not in required]
-    if extra:
-        raise InputError(path, f"column {extra[0]}", f"unknown column (expected {', '.join(required)})")
-    values = np.empty((len(rows) - 1, len(header)))
+    raise_collected([InputError(path, f"column {name}", f"missing column (header: {', '.join(header)})")
+                     for name in required if name not in header]
+                    + [InputError(path, f"column {c}", f"unknown column (expected {', '.join(required)})")
+                       for c in header if c not in required])
+    values = np.full((len(rows) - 1, len(header)), np.nan)
+    problems = []  # every bad row and cell, reported together
     for r, (n, line) in enumerate(rows[1:]):
         cells = [c.strip() for c in line.split(",")]
         if len(cells) != len(header):
-            raise InputError(path, f"line {n}", f"expected {len(header)} values, got {len(cells)}")
+            problems.append(InputError(path, f"line {n}", f"expected {len(header)} values, got {len(cells)}"))
+            continue
         for c, text in enumerate(cells):
             try:
                 v = float(text)
             except ValueError:
-                raise InputError(path, f"column {header[c]}, line {n}", f"not a number: {text!r}") from None
+                problems.append(InputError(path, f"column {header[c]}, line {n}", f"not a number: {text!r}"))
+                continue
             if not np.isfinite(v):
-                raise InputError(path, f"column {header[c]}, line {n}", f"not finite ({text})")
+                problems.append(InputError(path, f"column {header[c]}, line {n}", f"not finite ({text})"))
             values[r, c] = v
+    raise_collected(problems)
     cols = {name: values[:, header.index(name)] for name in required}
     t = cols["time_s"]
     bad = np.flatnonzero(np.diff(t) <= 0)
@@ -117,16 +119,28 @@ def _text(doc, path, section, key, allowed=None) -> str:
 
 
 def load_landing_trial(path) -> LandingTrial:
-    """Read and validate a landing trial (TOML + two CSV sidecars)."""
+    """Read and validate a landing trial (TOML + two CSV sidecars); every problem
+    of the three files is reported at once (:class:`~handspring.errors.InputErrors`)."""
     path = Path(path)
     doc = read_toml(path)
-    if _text(doc, path, "trial", "kind") != "landing":
-        raise InputError(path, "trial.kind", "must be 'landing'")
-    forces = read_columns(path.parent / _text(doc, path, "forces", "file"), FORCE_COLUMNS)
-    kin = read_columns(path.parent / _text(doc, path, "kinematics", "file"), KINEMATIC_COLUMNS)
+    problems, got = [], {}
+
+    def attempt(key, fn):
+        try:
+            got[key] = fn()
+        except InputError as exc:
+            problems.extend(getattr(exc, "problems", [exc]))
+
+    attempt("kind", lambda: _text(doc, path, "trial", "kind", ("landing",)))
+    for key, allowed in (("name", None), ("vault", VAULT_NAMES), ("origin", ORIGINS), ("description", None)):
+        attempt(key, lambda k=key, a=allowed: _text(doc, path, "trial", k, a))
+    attempt("forces", lambda: read_columns(path.parent / _text(doc, path, "forces", "file"), FORCE_COLUMNS))
+    attempt("kinematics", lambda: read_columns(path.parent / _text(doc, path, "kinematics", "file"),
+                                               KINEMATIC_COLUMNS))
+    raise_collected(problems)
+    forces, kin = got["forces"], got["kinematics"]
     return LandingTrial(
-        name=_text(doc, path, "trial", "name"), vault=_text(doc, path, "trial", "vault", VAULT_NAMES),
-        origin=_text(doc, path, "trial", "origin", ORIGINS), description=_text(doc, path, "trial", "description"),
+        name=got["name"], vault=got["vault"], origin=got["origin"], description=got["description"],
         force_time=forces["time_s"], vgrf=forces["vgrf_N"], hgrf=forces["hgrf_N"], kinematics_time=kin["time_s"],
         angles={a: kin[f"{a}_deg"] for a in ANGLE_NAMES},
     )

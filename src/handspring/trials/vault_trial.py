@@ -28,7 +28,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
 
-from handspring.errors import InputError
+from handspring.errors import InputError, InputErrors, raise_collected
 from handspring.trials.splines import QUINTIC_MIN_SAMPLES, fit_quintic
 
 JOINTS = ("shoulder", "wrist", "hip", "knee")  # prescribed joint angles, rad inside
@@ -127,12 +127,16 @@ class _Frozen(BaseModel):
 
 
 def _as_input_error(exc: ValidationError) -> InputError:
-    err = exc.errors()[0]
-    loc = ".".join(str(p) for p in err["loc"])
-    orig = err.get("ctx", {}).get("error")
-    if isinstance(orig, InputError):
-        return InputError(orig.source, ".".join(p for p in (loc, orig.field) if p), orig.problem)
-    return InputError(_PYTHON, loc, str(orig) if isinstance(orig, Exception) else err["msg"])
+    """Every validation problem (all at once: InputErrors when there are several)."""
+    problems = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"])
+        orig = err.get("ctx", {}).get("error")
+        if isinstance(orig, InputError):
+            problems.append(InputError(orig.source, ".".join(p for p in (loc, orig.field) if p), orig.problem))
+        else:
+            problems.append(InputError(_PYTHON, loc, str(orig) if isinstance(orig, Exception) else err["msg"]))
+    return problems[0] if len(problems) == 1 else InputErrors(problems)
 
 
 def _positive(source, field: str, value, unit: str, allow_zero: bool = False) -> None:
@@ -418,7 +422,9 @@ def _parse_cell(src: Path, text: str, base: str, line: int) -> float:
 
 
 def _read_csv(src: Path) -> dict[str, np.ndarray]:
-    """Columns of the kinematics CSV in SI/radians, keyed by base name; fully checked."""
+    """Columns of the kinematics CSV in SI/radians, keyed by base name; fully checked.
+
+    Every bad cell and row is reported at once (InputErrors), up to 50."""
     rows = []
     for line, text in enumerate(src.read_text(encoding="utf-8-sig").splitlines(), start=1):
         if text.strip() and not text.lstrip().startswith("#"):
@@ -427,12 +433,19 @@ def _read_csv(src: Path) -> dict[str, np.ndarray]:
         raise InputError(src, "header", "missing header row")
     bases = _parse_header(src, rows[0][1], rows[0][0])
     columns = {b: [] for b in bases}
+    problems = []
     for line, cells in rows[1:]:
         if len(cells) != len(bases):
-            raise InputError(src, f"line {line}", f"wrong number of values: expected "
-                                                  f"{len(bases)}, got {len(cells)}")
+            problems.append(InputError(src, f"line {line}", f"wrong number of values: expected "
+                                                            f"{len(bases)}, got {len(cells)}"))
+            cells = (cells + [""] * len(bases))[: len(bases)]
         for base, text in zip(bases, cells):
-            columns[base].append(_parse_cell(src, text, base, line))
+            try:
+                columns[base].append(_parse_cell(src, text, base, line))
+            except InputError as exc:
+                problems.append(exc)
+                columns[base].append(float("nan"))
+    raise_collected(problems)
     time = np.array(columns["time"])
     if time.size < QUINTIC_MIN_SAMPLES:
         raise InputError(src, "column time_s", f"too few samples: {QUINTIC_MIN_SAMPLES} needed "
@@ -466,9 +479,11 @@ def load_vault_trial(path) -> VaultTrial:
             measured_histories={k: columns[k] for k in MEASURED_HISTORIES if k in columns},
             measured=measured)
     except InputError as exc:  # semantic checks of the model: re-source to the TOML
-        top = exc.field.split(".")[0].split("[")[0]
-        field = f"trial.{exc.field}" if top in _TRIAL_KEYS else exc.field
-        raise InputError(path, field, exc.problem) from None
+        def resourced(e):
+            top = e.field.split(".")[0].split("[")[0]
+            return InputError(path, f"trial.{e.field}" if top in _TRIAL_KEYS else e.field, e.problem)
+
+        raise_collected([resourced(e) for e in getattr(exc, "problems", [exc])])
 
 
 def save_vault_trial(trial: VaultTrial, path, *, overwrite: bool = False) -> Path:
