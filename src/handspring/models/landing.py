@@ -58,6 +58,7 @@ from handspring.models.landing_gymnast import (
     segment_directions,
 )
 from handspring.models.landing_parameters import GENERATOR_JOINTS, SIDES, LandingParameters, _vault
+from handspring.models.stick_figure import stick_columns
 from handspring.spec import (
     CoordinateSpring,
     ModelSpec,
@@ -66,7 +67,6 @@ from handspring.spec import (
     TwoStateFriction,
     compile_model,
 )
-from handspring.viz.stick import stick_columns
 
 MODELS = (1, 2, 3)
 SKELETON = tuple(b for b in GYMNAST_BODIES if not b.endswith("_wobble"))
@@ -327,7 +327,7 @@ class LandingResult:
     index: object = field(default=None, repr=False)
     data_origin: str = "simulated (model only; no recorded data)"
     comparison: dict | None = None  # score against a trial (models.landing_score), when one was given
-    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of viz.stick
+    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of models.stick_figure
 
     def summary(self) -> dict:
         """JSON-ready peaks (``handspring simulate landing --json``)."""

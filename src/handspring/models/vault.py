@@ -27,6 +27,7 @@ from handspring.engine.ppoly import ppoly_eval3
 from handspring.errors import InputError, SimulationError
 from handspring.forces.contact import contact_kinematics
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
+from handspring.models.stick_figure import stick_columns
 from handspring.models.vault_gymnast import (
     CONTACT_POINTS,
     GYMNAST_BODIES,
@@ -43,7 +44,6 @@ from handspring.spec import (
     TwoStateFriction,
     compile_model,
 )
-from handspring.viz.stick import stick_columns
 
 FRICTION_NAME = "hand_friction"
 DRIVEN_JOINTS = ("wrist", "shoulder", "hip", "knee")
@@ -226,7 +226,7 @@ class VaultResult:
     wall_time_s: float
     histories: Histories
     index: object = field(repr=False)
-    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of viz.stick
+    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of models.stick_figure
 
     def summary(self) -> dict:
         """The JSON-ready summary (``handspring simulate vault --json``)."""

@@ -1,6 +1,6 @@
 """Animations and graphics sequences of a saved result (``handspring animate``).
 
-Drawn from the saved columns: the stick figure (:mod:`handspring.viz.stick`),
+Drawn from the saved columns: the stick figure (:mod:`handspring.models.stick_figure`),
 the contact surface as a line through the contact points' surface (the
 table top, schematic; the mat's top layer), the contact points, and the
 total contact force as an arrow from the points' mean position (1 mm per
@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
 from handspring.errors import InputError  # noqa: E402
-from handspring.viz.stick import points_at  # noqa: E402
+from handspring.models.stick_figure import points_at  # noqa: E402
 
 FORCE_SCALE = 1e-4  # m per N
 
