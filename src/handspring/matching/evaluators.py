@@ -37,6 +37,27 @@ def score_rows(objective, rows) -> np.ndarray:
     return np.array([objective(x) for x in np.atleast_2d(rows)], float)
 
 
+_CACHED_OBJECTIVES: dict = {}  # per worker process: objective identity -> the instance that built its models
+
+
+def score_rows_cached(key: str, objective, rows) -> np.ndarray:
+    """:func:`score_rows` with the first instance of an objective kept per worker, so its compiled
+    models are built once however many tasks carry (a fresh unpickled copy of) it."""
+    if key not in _CACHED_OBJECTIVES:
+        if len(_CACHED_OBJECTIVES) > 8:
+            _CACHED_OBJECTIVES.clear()
+        _CACHED_OBJECTIVES[key] = objective
+    return score_rows(_CACHED_OBJECTIVES[key], rows)
+
+
+def objective_key(objective) -> str:
+    """Identity of an objective: a hash of its pickled state (prepared models are not pickled)."""
+    import hashlib
+    import pickle
+
+    return hashlib.sha1(pickle.dumps(objective)).hexdigest()
+
+
 class SerialEvaluator:
     """Scores in this process (one core)."""
 
@@ -130,13 +151,16 @@ class DaskEvaluator:
         nthreads = sum(self.client.nthreads().values()) or 1
         self.workers = nthreads
         self.description = f"Dask cluster at {self.client.scheduler.address} ({nthreads} threads)"
-        self._objective = self.client.scatter(objective, broadcast=True)
+        # each task carries the (small, unprepared) objective, so a task retried after its worker
+        # died depends on nothing that died with it; workers keep one prepared copy per key
+        self._objective = objective
+        self._key = objective_key(objective)
 
     def __call__(self, X) -> np.ndarray:
         X = np.atleast_2d(X)
         slices = _chunks(X.shape[0], 2 * self.workers)
-        futures = [self.client.submit(score_rows, self._objective, X[s], retries=self.retries, pure=False)
-                   for s in slices]
+        futures = [self.client.submit(score_rows_cached, self._key, self._objective, X[s], retries=self.retries,
+                                      pure=False) for s in slices]
         out = np.full(X.shape[0], np.nan)
         for s, scores in zip(slices, self.client.gather(futures)):
             out[s] = scores
