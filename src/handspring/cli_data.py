@@ -235,3 +235,37 @@ def trials_import_cmd(
                   f"{r['dof']:.1f}" if r["dof"] is not None else "-")
     console.print(t)
     console.print(f"wrote {out}")
+
+
+@trials_app.command("import-landing")
+def trials_import_landing_cmd(
+    source: Path = typer.Argument(..., help="C3D file with sagittal markers and force-plate channels"),
+    vault: str = typer.Option(..., help="backward | forward (selects the model's touchdown and activations)"),
+    out: Path = typer.Option(..., help="the new landing trial (TOML; two CSVs are written beside it)"),
+    origin: str = typer.Option("recorded", help="recorded | generated"),
+    fx: str = typer.Option("Fx", help="analog channel of the horizontal ground reaction (N)"),
+    fz: str = typer.Option("Fz", help="analog channel of the vertical ground reaction (N)"),
+    plate_sign: float = typer.Option(1.0, help="-1 if the channels hold the force on the plate"),
+    travel: float = typer.Option(1.0, help="+1 if the gymnast travels along +forward, -1 otherwise"),
+    facing: float = typer.Option(1.0, help="+1 if the gymnast faces +forward, -1 otherwise"),
+    mapping: str | None = typer.Option(None, "--map", help="marker renames, e.g. 'RTOE=toe,RANK=ankle'"),
+    forward: str = typer.Option("X", help="C3D axis pointing forward"),
+    up: str = typer.Option("Z", help="C3D axis pointing up"),
+    force: bool = typer.Option(False, help="overwrite existing files"),
+):
+    """Build a landing trial from a C3D file (markers -> joint and trunk angles; plate -> GRFs)."""
+    from handspring.trials.landing_import import import_landing_c3d
+    from handspring.trials.landing_trial import save_landing_trial
+
+    try:
+        _refuse(out, force)
+        if origin not in ("recorded", "generated"):
+            raise InputError("<command line>", "--origin", f"must be recorded or generated, got {origin!r}")
+        names = dict(pair.split("=", 1) for pair in mapping.split(",")) if mapping else None
+        trial = import_landing_c3d(source, vault, name=out.stem, origin=origin, fx=fx, fz=fz, plate_sign=plate_sign,
+                                   travel=travel, facing=facing, forward=forward, up=up, labels=names)
+        save_landing_trial(trial, out, overwrite=force)
+    except InputError as exc:
+        _fail(exc)
+    console.print(f"wrote {out}: {trial.force_time.size} force samples, {trial.kinematics_time.size} frames "
+                  f"({origin} data)")
