@@ -224,16 +224,8 @@ def simulate_landing_cmd(
     if plot is not None:
         from handspring.viz.landing_plots import plot_landing
 
-        trial_series = None
-        if measured is not None:
-            trial_series = {"time": measured.force_time, "vgrf": measured.vgrf, "hgrf": measured.hgrf}
-            trial_series.update({f"{a}_angle": measured.angles[a] for a in ("ankle", "knee", "hip", "shoulder")})
-            trial_series["trunk_angle"] = measured.angles["trunk"]
-            trial_series["angle_time"] = measured.kinematics_time
-        origin = None if measured is None else (
-            f"trial {measured.name}: GENERATED demonstration data" if measured.origin == "generated"
-            else f"trial {measured.name}: recorded data")
-        plot_landing(result, plot, trial_series, origin)
+        plot_landing(result, plot, measured.plot_series() if measured else None,
+                     measured.origin_label if measured else None)
     _report(result, _print_landing, json_out, plot, save)
 
 

@@ -146,14 +146,8 @@ def plot_cmd(result: Path = typer.Argument(..., help="a result saved with --save
         else:
             from handspring.viz.landing_plots import LandingColumns, plot_landing
 
-            series = None
-            if trial is not None:
-                series = {"time": trial.force_time, "vgrf": trial.vgrf, "hgrf": trial.hgrf,
-                          "angle_time": trial.kinematics_time, "trunk_angle": trial.angles["trunk"],
-                          **{f"{a}_angle": trial.angles[a] for a in ("ankle", "knee", "hip", "shoulder")}}
-            label = None if trial is None else f"vs trial {trial.name}: " + (
-                "GENERATED demonstration data" if trial.origin == "generated" else "recorded data")
-            plot_landing(LandingColumns(saved.columns, saved.meta), out, series, label)
+            plot_landing(LandingColumns(saved.columns, saved.meta), out, trial.plot_series() if trial else None,
+                         f"vs {trial.origin_label}" if trial else None)
     except InputError as exc:
         _fail(exc)
     console.print(f"wrote {out}")

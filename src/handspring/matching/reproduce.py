@@ -124,11 +124,8 @@ def reproduce_landing(out, optimizer, generations, population, workers, schedule
             rows.append({"trial": trial, "model": model, **{k: v for k, v in comp.items() if k != "joints"}})
             _, setup = objective.setup_for(result.x)
             matched.append(simulate_landing(objective.params, loaded.vault, model, setup=setup))
-        series = {"time": loaded.force_time, "vgrf": loaded.vgrf, "hgrf": loaded.hgrf,
-                  "angle_time": loaded.kinematics_time, "trunk_angle": loaded.angles["trunk"],
-                  **{f"{a}_angle": loaded.angles[a] for a in ("ankle", "knee", "hip", "shoulder")}}
-        plot_landing(matched, out / f"{trial.removeprefix('demo:')}.png", series,
-                     f"matched to {trial}: GENERATED demonstration data")
+        plot_landing(matched, out / f"{trial.removeprefix('demo:')}.png", loaded.plot_series(),
+                     f"matched to {loaded.origin_label}")
     columns = ("trial", "model", "vgrf", "hgrf", "joint_angles", "trunk", "score")
     _write_table(out, rows, columns, "Landing: score terms (paper Table 1 layout, %; trunk in °)", times)
     return out / "table.md"

@@ -57,6 +57,18 @@ class LandingTrial:
     kinematics_time: np.ndarray  # s
     angles: dict = field(default_factory=dict)  # ANGLE_NAMES -> degrees
 
+    def plot_series(self) -> dict:
+        """The trial as :func:`handspring.viz.landing_plots.plot_landing` draws it (``measured``)."""
+        return {"time": self.force_time, "vgrf": self.vgrf, "hgrf": self.hgrf, "angle_time": self.kinematics_time,
+                "trunk_angle": self.angles["trunk"],
+                **{f"{a}_angle": self.angles[a] for a in ("ankle", "knee", "hip", "shoulder")}}
+
+    @property
+    def origin_label(self) -> str:
+        """Figure-title label: 'trial NAME: GENERATED demonstration data' or 'trial NAME: recorded data'."""
+        return f"trial {self.name}: " + ("GENERATED demonstration data" if self.origin == "generated"
+                                         else "recorded data")
+
     def __eq__(self, other) -> bool:
         if not isinstance(other, LandingTrial):
             return NotImplemented
