@@ -56,12 +56,10 @@ def vault_objective(trials, friction, params_file, bounds, only):
 
 def _write_vault_best(objective):
     from handspring.matching.journal import atomic_write_text
+    from handspring.models.vault_parameters import parameters_toml
 
     def write(x, out: Path):
-        import tomli_w
-
-        params = objective.parameters(x)
-        atomic_write_text(out / "best.toml", tomli_w.dumps(params.model_dump(exclude_none=True, mode="json")))
+        atomic_write_text(out / "best.toml", parameters_toml(objective.parameters(x)))
     return write
 
 
@@ -197,15 +195,11 @@ def run_landing_match(trial, model, optimizer, generations, population, workers,
         raise InputError(trial, "(trial)", f"the model cannot simulate this landing with the start activations, "
                          f"so it cannot be matched: {start['error']}")
 
+    from handspring.models.landing_activations import activations_toml
+
     def write_best(x, out: Path):
-        import tempfile
-
-        from handspring.models.landing_activations import save_activations
-
-        with tempfile.TemporaryDirectory() as tmp:
-            path = save_activations(objective.activations(x), Path(tmp) / "a.toml",
-                                    comment=f"matched to {trial} ({loaded.origin} data), Model {model}")
-            atomic_write_text(out / "best_activations.toml", path.read_text())
+        atomic_write_text(out / "best_activations.toml", activations_toml(
+            objective.activations(x), comment=f"matched to {trial} ({loaded.origin} data), Model {model}"))
 
     evaluator = make_evaluator(objective, workers, scheduler)
     try:

@@ -65,8 +65,8 @@ def load_activations(path: str | Path, params: LandingParameters) -> np.ndarray:
     return parse_activations(read_toml(path), params, str(path))
 
 
-def save_activations(acts, path: str | Path, comment: str = "") -> Path:
-    """Write an activation array (4, 2, 4) in the file format above."""
+def activations_toml(acts, comment: str = "") -> str:
+    """The TOML text of an activation array (4, 2, 4) in the file format above."""
     a = np.asarray(acts, float)
     lines = ["# handspring landing activations: A_i, T_i (s), A_u, T_u (s) per generator (one limb)"]
     if comment:
@@ -75,6 +75,11 @@ def save_activations(acts, path: str | Path, comment: str = "") -> Path:
         for k, side in enumerate(SIDES):
             lines.append(f"\n[{joint}.{side}]")
             lines += [f"{key} = {float(a[i, k, j])!r}" for j, key in enumerate(KEYS)]
+    return "\n".join(lines) + "\n"
+
+
+def save_activations(acts, path: str | Path, comment: str = "") -> Path:
+    """Write an activation array (4, 2, 4) in the file format above."""
     path = Path(path)
-    path.write_text("\n".join(lines) + "\n")
+    path.write_text(activations_toml(acts, comment))
     return path

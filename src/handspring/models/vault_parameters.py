@@ -134,10 +134,15 @@ def default_parameters(friction: str = "two-state") -> VaultParameters:
     return parse_parameters(*read_bundled_toml(DEFAULT_FILES[friction]))
 
 
-def save_parameters(params: VaultParameters, path: str | Path) -> Path:
-    """Write parameters as TOML (round-trips through :func:`load_parameters`)."""
+def parameters_toml(params: VaultParameters) -> str:
+    """The TOML text of a parameter file (round-trips through :func:`parse_parameters`)."""
     import tomli_w
 
+    return tomli_w.dumps(params.model_dump(exclude_none=True, mode="json"))
+
+
+def save_parameters(params: VaultParameters, path: str | Path) -> Path:
+    """Write parameters as TOML (round-trips through :func:`load_parameters`)."""
     path = Path(path)
-    path.write_text(tomli_w.dumps(params.model_dump(exclude_none=True, mode="json")))
+    path.write_text(parameters_toml(params))
     return path
