@@ -115,3 +115,14 @@ def test_import_errors_name_the_file_and_the_problem(tmp_path):
     res = runner.invoke(app, ["trials", "import", str(tmp_path / "none.c3d"), "--template", "demo:vault-L1",
                               "--out", str(tmp_path / "x.toml")])
     assert res.exit_code == 2 and "no such file" in res.output
+
+
+def test_csv_angles_are_checked_like_trial_files(tmp_path):
+    """A non-number in an imported CSV names the file, column and line (the trial CSV rules)."""
+    src = tmp_path / "angles.csv"
+    src.write_text("time_s,knee_deg,hip_deg\n0,180,170\n0.01,abc,171\n0.02,179,172\n")
+    with pytest.raises(InputError, match=r"angles\.csv.*column knee_deg, line 3.*not a number"):
+        read_angles(src)
+    src.write_text("time_s,knee_deg,hip_N\n0,180,1\n0.01,179,2\n")
+    with pytest.raises(InputError, match=r"column hip_N.*unknown column"):
+        read_angles(src)

@@ -31,18 +31,14 @@ _CHAIN = (("knuckle", "wrist"), ("wrist", "shoulder"), ("shoulder", "hip"), ("hi
 
 
 def read_csv_angles(path) -> tuple[np.ndarray, dict]:
-    path = Path(path)
-    lines = [ln for ln in path.read_text(encoding="utf-8-sig").splitlines() if ln.strip() and not ln.startswith("#")]
-    if not lines:
-        raise InputError(path, "header", "missing header row")
-    names = [c.strip() for c in lines[0].split(",")]
-    if "time_s" not in names:
-        raise InputError(path, "column time_s", "missing column")
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    angles = {n[: -len("_deg")]: data[:, i] for i, n in enumerate(names) if n.endswith("_deg")}
+    """``time_s`` and every ``<joint>_deg`` column, checked as trial CSVs are (every bad cell reported)."""
+    from handspring.trials.landing_trial import read_columns
+
+    cols = read_columns(path, ("time_s",), extra_suffix="_deg", window=False)
+    angles = {name[: -len("_deg")]: v for name, v in cols.items() if name.endswith("_deg")}
     if not angles:
         raise InputError(path, "columns", "no <joint>_deg columns")
-    return data[:, names.index("time_s")], angles
+    return cols["time_s"], angles
 
 
 def read_mot_angles(path, mapping: dict | None = None) -> tuple[np.ndarray, dict]:

@@ -78,9 +78,12 @@ class LandingTrial:
         return same and arrays and all(np.array_equal(self.angles[a], other.angles[a]) for a in ANGLE_NAMES)
 
 
-def read_columns(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]:
-    """A comma-separated file with one header row (``#`` lines skipped): exactly the
-    ``required`` columns, finite numbers, strictly increasing ``time_s``."""
+def read_columns(path: Path, required: tuple[str, ...], extra_suffix: str | None = None,
+                 window: bool = True) -> dict[str, np.ndarray]:
+    """A comma-separated file with one header row (``#`` lines skipped): the ``required``
+    columns (plus any whose name ends in ``extra_suffix``), finite numbers, strictly
+    increasing ``time_s``, and with ``window`` a time axis from touchdown to 0.1 s."""
+    path = Path(path)
     if not path.is_file():
         raise InputError(path, "(file)", "no such file")
     rows = [(n, line) for n, line in enumerate(path.read_text(encoding="utf-8-sig").splitlines(), start=1)
@@ -90,8 +93,9 @@ def read_columns(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]
     header = [c.strip() for c in rows[0][1].split(",")]
     raise_collected([InputError(path, f"column {name}", f"missing column (header: {', '.join(header)})")
                      for name in required if name not in header]
-                    + [InputError(path, f"column {c}", f"unknown column (expected {', '.join(required)})")
-                       for c in header if c not in required])
+                    + [InputError(path, f"column {c}", f"unknown column (expected {', '.join(required)}"
+                                  + (f" and *{extra_suffix} columns)" if extra_suffix else ")"))
+                       for c in header if c not in required and not (extra_suffix and c.endswith(extra_suffix))])
     values = np.full((len(rows) - 1, len(header)), np.nan)
     problems = []  # every bad row and cell, reported together
     for r, (n, line) in enumerate(rows[1:]):
@@ -109,13 +113,13 @@ def read_columns(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]
                 problems.append(InputError(path, f"column {header[c]}, line {n}", f"not finite ({text})"))
             values[r, c] = v
     raise_collected(problems)
-    cols = {name: values[:, header.index(name)] for name in required}
+    cols = {name: values[:, i] for i, name in enumerate(header)}
     t = cols["time_s"]
     bad = np.flatnonzero(np.diff(t) <= 0)
     if bad.size:
         raise InputError(path, f"column time_s, line {rows[bad[0] + 2][0]}",
                          f"time not strictly increasing ({t[bad[0] + 1]!r} after {t[bad[0]]!r})")
-    if t.size < 2 or t[0] > 1e-12 or t[-1] < REQUIRED_DURATION - 1e-9:
+    if window and (t.size < 2 or t[0] > 1e-12 or t[-1] < REQUIRED_DURATION - 1e-9):
         raise InputError(path, "column time_s", f"must run from touchdown (<= 0 s) to at least "
                          f"{REQUIRED_DURATION} s; got {t[0] if t.size else 'no samples'} to {t[-1] if t.size else ''}")
     return cols
