@@ -7,10 +7,9 @@ import math
 from pathlib import Path
 
 import typer
-from rich.console import Console
-from rich.markup import escape
 from rich.table import Table
 
+from handspring.cli_common import console, fail, refuse_overwrite
 from handspring.errors import InputError, SimulationError
 
 app = typer.Typer(help="Simulate gymnasts in contact with apparatus.", no_args_is_help=True,
@@ -29,19 +28,6 @@ app.command("export")(export_cmd)
 app.command("plot")(plot_cmd)
 app.command("report")(report_cmd)
 app.command("animate")(animate_cmd)
-console = Console()
-err_console = Console(stderr=True)
-
-
-def _fail(exc: Exception, code: int) -> None:
-    err_console.print("[bold red]error:[/] " + escape(str(exc)))
-    raise typer.Exit(code)
-
-
-def _refuse_overwrite(force: bool, *outputs: Path | None) -> None:
-    for out in outputs:
-        if out is not None and out.exists() and not force:
-            raise InputError(out, "(output)", "exists; pass --force to overwrite")
 
 
 def _command_line_options(make, **kw):
@@ -126,13 +112,13 @@ def simulate_vault_cmd(
             return options
 
         options = _command_line_options(make, rtol=rtol, atol=atol, method=method)
-        _refuse_overwrite(force, plot, save)
+        refuse_overwrite(force, plot, save)
         t, p = _load_vault_inputs(trial, friction, params)
         result = simulate_vault(t, p, options)
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     if save is not None:
         from handspring.models.vault_output import save_histories
 
@@ -206,7 +192,7 @@ def simulate_landing_cmd(
         if vault not in ("backward", "forward"):
             raise InputError("<command line>", "--vault", f"must be backward or forward, got {vault!r}")
         options = _command_line_options(landing_options, rtol=rtol, atol=atol, method=method)
-        _refuse_overwrite(force, plot, save)
+        refuse_overwrite(force, plot, save)
         p = load_landing_parameters(params) if params else default_landing_parameters()
         acts = load_activations(activations, p) if activations else None
         result = simulate_landing(p, vault, model, acts, options)
@@ -214,9 +200,9 @@ def simulate_landing_cmd(
             result.comparison = {"trial": measured.name, "trial_origin": measured.origin,
                                  **landing_components(result, measured)}
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     if save is not None:
         from handspring.models.landing_output import save_histories
 

@@ -5,26 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
+from handspring.cli_common import console, fail, refuse_overwrite
 from handspring.errors import InputError
 
 trials_app = typer.Typer(help="Inspect and regenerate trials.", no_args_is_help=True)
-console = Console()
-err_console = Console(stderr=True)
-
-
-def _fail(exc: Exception, code: int = 2):
-    from rich.markup import escape
-
-    err_console.print("[bold red]error:[/] " + escape(str(exc)))
-    raise typer.Exit(code)
-
-
-def _refuse(path: Path, force: bool) -> None:
-    if path.exists() and not force:
-        raise InputError(path, "(output)", "exists; pass --force to overwrite")
 
 
 def load_any_trial(spec: str):
@@ -49,7 +35,7 @@ def trials_show_cmd(trial: str = typer.Argument(..., help="trial TOML file or de
     try:
         kind, t = load_any_trial(trial)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     table = Table(title=f"{kind} trial {t.name}", show_header=False)
     table.add_column("field")
     table.add_column("value")
@@ -93,9 +79,9 @@ def trials_make_demo_cmd(out: Path = typer.Option(..., help="directory for the r
 
     try:
         for name in (*demo_vault.DEMOS, *demo_landing.DEMOS):
-            _refuse(out / f"{name}.toml", force)
+            refuse_overwrite(force, out / f"{name}.toml")
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     paths = demo_vault.generate(out) + demo_landing.generate(out)
     for p in paths:
         console.print(f"wrote {p}")
@@ -111,7 +97,7 @@ def export_cmd(result: Path = typer.Argument(..., help="a result saved with --sa
     from handspring.export.tables import write_table
 
     try:
-        _refuse(out, force)
+        refuse_overwrite(force, out)
         saved = load_result(result)
         if out.suffix == ".mot":
             coords = saved.coordinates_for_motion()
@@ -120,7 +106,7 @@ def export_cmd(result: Path = typer.Argument(..., help="a result saved with --sa
         else:
             write_table(out, saved.columns, saved.meta, overwrite=True)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     console.print(f"wrote {out} ({saved.kind}; data origin: {saved.data_origin})")
 
 
@@ -132,7 +118,7 @@ def plot_cmd(result: Path = typer.Argument(..., help="a result saved with --save
     from handspring.export.results import load_result
 
     try:
-        _refuse(out, force)
+        refuse_overwrite(force, out)
         saved = load_result(result)
         trial = load_any_trial(vs)[1] if vs else None
         if saved.kind == "vault":
@@ -149,7 +135,7 @@ def plot_cmd(result: Path = typer.Argument(..., help="a result saved with --save
             plot_landing(LandingColumns(saved.columns, saved.meta), out, trial.plot_series() if trial else None,
                          f"vs {trial.origin_label}" if trial else None)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     console.print(f"wrote {out}")
 
 
@@ -162,7 +148,7 @@ def report_cmd(directory: Path = typer.Argument(..., help="a simulation, match o
     try:
         path = build_report(directory, out, overwrite=force)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     console.print(f"wrote {path}")
 
 
@@ -176,9 +162,7 @@ def animate_cmd(result: Path = typer.Argument(..., help="a result saved with --s
     from handspring.viz.animation import animate, sequence
 
     try:
-        for p in (out, sequence_out):
-            if p is not None:
-                _refuse(p, force)
+        refuse_overwrite(force, out, sequence_out)
         saved = load_result(result)
         from rich.progress import Progress
 
@@ -188,7 +172,7 @@ def animate_cmd(result: Path = typer.Argument(..., help="a result saved with --s
         if sequence_out is not None:
             sequence(saved.columns, saved.meta, sequence_out)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     console.print(f"wrote {out}" + (f" and {sequence_out}" if sequence_out else ""))
 
 
@@ -210,7 +194,7 @@ def trials_import_cmd(
     from handspring.trials.import_trial import import_vault_trial
 
     try:
-        _refuse(out, force)
+        refuse_overwrite(force, out)
         names = dict(pair.split("=", 1) for pair in mapping.split(",")) if mapping else None
         with Progress(transient=True, console=console) as bar:
             task = bar.add_task("smoothing joint angles (GCV)", total=4)
@@ -220,7 +204,7 @@ def trials_import_cmd(
 
         save_vault_trial(trial, out, overwrite=force)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     t = Table(title=f"imported {source.name} → {out.name} ({origin} data)")
     for col in ("joint", "samples", "GCV noise SD (°)", "degrees of freedom"):
         t.add_column(col, justify="left" if col == "joint" else "right")
@@ -252,7 +236,7 @@ def trials_import_landing_cmd(
     from handspring.trials.landing_trial import save_landing_trial
 
     try:
-        _refuse(out, force)
+        refuse_overwrite(force, out)
         if origin not in ("recorded", "generated"):
             raise InputError("<command line>", "--origin", f"must be recorded or generated, got {origin!r}")
         names = dict(pair.split("=", 1) for pair in mapping.split(",")) if mapping else None
@@ -260,6 +244,6 @@ def trials_import_landing_cmd(
                                    travel=travel, facing=facing, forward=forward, up=up, labels=names)
         save_landing_trial(trial, out, overwrite=force)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     console.print(f"wrote {out}: {trial.force_time.size} force samples, {trial.kinematics_time.size} frames "
                   f"({origin} data)")

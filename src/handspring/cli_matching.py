@@ -6,25 +6,16 @@ import json
 from pathlib import Path
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
+from handspring.cli_common import console, fail
 from handspring.errors import InputError, SimulationError
 
 match_app = typer.Typer(help="Find model parameters by matching simulations to trials.", no_args_is_help=True)
 evaluate_app = typer.Typer(help="Score a parameter set on a trial.", no_args_is_help=True)
 reproduce_app = typer.Typer(help="Run a paper's whole matching protocol on the demonstration trials.",
                             no_args_is_help=True)
-console = Console()
-err_console = Console(stderr=True)
 GENERATED_NOTE = "[bold yellow]GENERATED demonstration data, not recorded performances[/]"
-
-
-def _fail(exc: Exception, code: int):
-    from rich.markup import escape
-
-    err_console.print("[bold red]error:[/] " + escape(str(exc)))
-    raise typer.Exit(code)
 
 
 def _origin_note(origins) -> str:
@@ -112,9 +103,9 @@ def match_vault_cmd(
                                                      scheduler, seed, out, resume, params, bounds, only, progress)
         components = objective.components(result.x)
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     t = Table(title=f"best parameters (score {result.score:.2f} %)")
     for col in ("parameter", "start", "best", "unit"):
         t.add_column(col, justify="left" if col == "parameter" else "right")
@@ -162,9 +153,9 @@ def evaluate_vault_cmd(
             rows.append((name, vault_components(simulate_vault(tr, p), tr)))
             origins.append(tr.origin)
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     if json_out:
         typer.echo(json.dumps({"params": str(params), "friction": p.friction,
                                "trials": {n: {**c, "data_origin": o} for (n, c), o in zip(rows, origins)}}))
@@ -236,9 +227,9 @@ def match_landing_cmd(
                                                       scheduler, seed, out, resume, params, progress)
         c = objective.components(result.x)
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     _print_landing_rows([(f"Model {model}, {loaded.name}", c)])
     console.print(f"{result.n_evaluations} evaluations in {result.wall_time_s:.1f} s; wrote "
                   f"{out}/best_activations.toml; trial: {_origin_note([loaded.origin])}")
@@ -280,9 +271,9 @@ def reproduce_vault_cmd(
         path = reproduce_vault(out, optimizer, generations, population, workers, scheduler, seed, resume, progress,
                                console)
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     console.print(f"wrote {path}; {GENERATED_NOTE}")
 
 
@@ -305,7 +296,7 @@ def reproduce_landing_cmd(
         path = reproduce_landing(out, optimizer, generations, population, workers, scheduler, seed, resume,
                                  progress, console)
     except InputError as exc:
-        _fail(exc, 2)
+        fail(exc, 2)
     except SimulationError as exc:
-        _fail(exc, 3)
+        fail(exc, 3)
     console.print(f"wrote {path}; {GENERATED_NOTE}")

@@ -1,0 +1,27 @@
+"""What every ``handspring`` command module shares: the consoles, error exit, overwrite refusal."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from handspring.errors import InputError
+
+console = Console()
+err_console = Console(stderr=True)
+
+
+def fail(exc: Exception, code: int = 2):
+    """Print ``exc`` as an error and exit with ``code`` (2 bad input, 3 failed simulation)."""
+    err_console.print("[bold red]error:[/] " + escape(str(exc)))
+    raise typer.Exit(code)
+
+
+def refuse_overwrite(force: bool, *outputs: Path | None) -> None:
+    """InputError for the first existing output unless ``--force`` was given."""
+    for out in outputs:
+        if out is not None and Path(out).exists() and not force:
+            raise InputError(out, "(output)", "exists; pass --force to overwrite")
