@@ -19,7 +19,7 @@ from handspring.actuators.series_elastic import stable_torque
 from handspring.engine.data import ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_OMEGA_EXTENSOR, CT_GAP, make_data
 from handspring.engine.forward import forward
 from handspring.engine.kinematics import group_momentum
-from handspring.engine.model import ACT_PLATEAU, ACTUATOR_AUX_ADR
+from handspring.engine.model import ACT_PLATEAU, ACTUATOR_AUX_ADR, PLATEAU_PEAK, PLATEAU_SLOPE
 from handspring.errors import InputError
 from handspring.forces.contact import contact_kinematics
 from handspring.models.landing import (
@@ -93,7 +93,7 @@ def test_series_elastic_states_start_in_equilibrium():
         theta_dot = p[1] * np.degrees(s.y0[n + s.index.free_column(joint)])
         ce_e = np.degrees(s.y0[2 * n + adr])
         a_e = activation(0.0, p[23:27])[0]
-        expected = a_e * stable_torque(ce_e, theta_dot, p[3:13], p[ACT_PLATEAU], p[ACT_PLATEAU + 1])
+        expected = a_e * stable_torque(ce_e, theta_dot, p[3:13], p[ACT_PLATEAU + PLATEAU_PEAK], p[ACT_PLATEAU + PLATEAU_SLOPE])
         assert data.actuator[i, ACTD_EXTENSOR] == pytest.approx(expected, rel=1e-9)
         assert data.actuator[i, ACTD_OMEGA_EXTENSOR] == pytest.approx(theta_dot, abs=1e-6)
         assert data.actuator[i, ACTD_FLEXOR] > 0

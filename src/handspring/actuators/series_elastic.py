@@ -95,6 +95,14 @@ def contractile_velocity(torque, activation, theta_ce, p, omega_peak, slope, ome
     ``omega_peak`` and ``slope`` come from :func:`plateau`. ``guess`` (°/s)
     only seeds Newton's method; the answer does not depend on it.
     """
+    f_peak = velocity_factor(omega_peak, p)[0] if omega_peak > NO_BRANCH else 0.0
+    return contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess)
+
+
+@kernel
+def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess):
+    """:func:`contractile_velocity` with F(ω_peak) given (the engine stores it: it is
+    constant per generator, and this runs for every generator in every RHS)."""
     w_max = p[TG_WMAX]
     if torque <= 0.0:
         return w_max
@@ -103,9 +111,7 @@ def contractile_velocity(torque, activation, theta_ce, p, omega_peak, slope, ome
         return omega_floor
     ratio = torque / capacity
     lo, hi = omega_floor, w_max
-    f_peak = 0.0
     if omega_peak > NO_BRANCH:
-        f_peak, _ = velocity_factor(omega_peak, p)
         if ratio <= f_peak:
             lo = omega_peak
         else:

@@ -79,9 +79,10 @@ ACT_ANGLE_OFFSET, ACT_SIGN, ACT_MULTIPLIER = 0, 1, 2
 ACT_EXTENSOR, ACT_FLEXOR = 3, 13  # first columns of the two 10-column torque-generator rows
 ACT_EXTENSOR_ACTIVATION, ACT_FLEXOR_ACTIVATION = 23, 27  # first columns of the 4-column activation profiles
 ACT_SEC_STIFFNESS = 31  # extensor, flexor series elastic stiffness (N·m/rad, one generator)
-ACT_PLATEAU = 33  # extensor ω_peak (°/s), plateau slope (N·m per °/s), flexor ω_peak, slope (actuators.series_elastic)
-ACT_OMEGA_FLOOR = 37  # extensor, flexor fastest lengthening of the contractile element (°/s, negative)
-ACTUATOR_F_COLUMNS = 39
+ACT_PLATEAU = 33  # extensor ω_peak (°/s), F(ω_peak), plateau slope (N·m per °/s), then the flexor's three
+PLATEAU_PEAK, PLATEAU_F_PEAK, PLATEAU_SLOPE, PLATEAU_COLUMNS = 0, 1, 2, 3  # (actuators.series_elastic)
+ACT_OMEGA_FLOOR = 39  # extensor, flexor fastest lengthening of the contractile element (°/s, negative)
+ACTUATOR_F_COLUMNS = 41
 # contact_i / contact_f
 CONTACT_LAW, CONTACT_FRAME, CONTACT_SURFACE_FRAME = 0, 1, 2
 (CONTACT_POINT_X, CONTACT_POINT_Y, CONTACT_ORIGIN_X, CONTACT_ORIGIN_Y, CONTACT_TANGENT_X,
@@ -132,7 +133,7 @@ class Model(NamedTuple):
     #                               c (N·s/m); rest length (m)
 
     actuator_i: np.ndarray  # (na, 3) int: coordinate, kind ACTUATOR_*, first auxiliary state (-1 none)
-    actuator_f: np.ndarray  # (na, 39): joint angle offset (deg) and sign (θ = offset + sign·q in degrees),
+    actuator_f: np.ndarray  # (na, 41): joint angle offset (deg) and sign (θ = offset + sign·q in degrees),
     #                          multiplier (e.g. 2 for both legs), extensor and flexor torque-generator
     #                          rows (10 each, see actuators.torque_generator), extensor and flexor
     #                          activation profiles (4 each, see actuators.activation); series elastic

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 
 from handspring.actuators.activation import activation
-from handspring.actuators.series_elastic import contractile_velocity
+from handspring.actuators.series_elastic import contractile_velocity_at
 from handspring.actuators.torque_generator import max_voluntary_torque
 from handspring.engine.data import (
     ACTD_EXTENSOR,
@@ -51,6 +51,10 @@ from handspring.engine.model import (
     ACTUATOR_COORD,
     ACTUATOR_KIND,
     ACTUATOR_SERIES_ELASTIC,
+    PLATEAU_COLUMNS,
+    PLATEAU_F_PEAK,
+    PLATEAU_PEAK,
+    PLATEAU_SLOPE,
 )
 
 RAD_TO_DEG = 180.0 / math.pi
@@ -70,10 +74,11 @@ def _series_elastic_torques(model, data, i, theta, a_e, a_f):
     t_f = max(p[ACT_SEC_STIFFNESS + 1] * (th - ce_f), 0.0)
     ext = p[ACT_EXTENSOR:ACT_EXTENSOR + 10]
     flex = p[ACT_FLEXOR:ACT_FLEXOR + 10]
-    w_e = contractile_velocity(t_e, a_e, ce_e * RAD_TO_DEG, ext, p[ACT_PLATEAU], p[ACT_PLATEAU + 1],
-                               p[ACT_OMEGA_FLOOR], data.actuator[i, ACTD_OMEGA_EXTENSOR])
-    w_f = contractile_velocity(t_f, a_f, ce_f * RAD_TO_DEG, flex, p[ACT_PLATEAU + 2], p[ACT_PLATEAU + 3],
-                               p[ACT_OMEGA_FLOOR + 1], data.actuator[i, ACTD_OMEGA_FLEXOR])
+    pe, pf = ACT_PLATEAU, ACT_PLATEAU + PLATEAU_COLUMNS  # extensor and flexor plateau columns
+    w_e = contractile_velocity_at(t_e, a_e, ce_e * RAD_TO_DEG, ext, p[pe + PLATEAU_PEAK], p[pe + PLATEAU_F_PEAK],
+                                  p[pe + PLATEAU_SLOPE], p[ACT_OMEGA_FLOOR], data.actuator[i, ACTD_OMEGA_EXTENSOR])
+    w_f = contractile_velocity_at(t_f, a_f, ce_f * RAD_TO_DEG, flex, p[pf + PLATEAU_PEAK], p[pf + PLATEAU_F_PEAK],
+                                  p[pf + PLATEAU_SLOPE], p[ACT_OMEGA_FLOOR + 1], data.actuator[i, ACTD_OMEGA_FLEXOR])
     data.actuator[i, ACTD_OMEGA_EXTENSOR] = w_e
     data.actuator[i, ACTD_OMEGA_FLEXOR] = w_f
     data.aux[AUX_RATE, adr] = w_e * DEG_TO_RAD  # the extensor shortens as θ_ce,e increases

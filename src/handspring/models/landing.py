@@ -274,6 +274,9 @@ def initial_contractile_angles(model, index, y, params: LandingParameters, t0: f
         ACT_SIGN,
         ACTUATOR_AUX_ADR,
         ACTUATOR_COORD,
+        PLATEAU_COLUMNS,
+        PLATEAU_PEAK,
+        PLATEAU_SLOPE,
     )
 
     n = model.n_free
@@ -293,8 +296,9 @@ def initial_contractile_angles(model, index, y, params: LandingParameters, t0: f
             k = p[ACT_SEC_STIFFNESS + side]
             ce = theta
             for _ in range(50):  # fixed point: the angle factor changes little over the SEC stretch
-                torque = a * stable_torque(ce, sign * omega, p[row:row + 10], p[ACT_PLATEAU + 2 * side],
-                                           p[ACT_PLATEAU + 2 * side + 1])
+                plateau = ACT_PLATEAU + PLATEAU_COLUMNS * side
+                torque = a * stable_torque(ce, sign * omega, p[row:row + 10], p[plateau + PLATEAU_PEAK],
+                                           p[plateau + PLATEAU_SLOPE])
                 ce_new = theta + sign * math.degrees(torque / k)
                 if abs(ce_new - ce) < 1e-12:
                     break

@@ -325,7 +325,7 @@ def _pack_actuators(src, actuators: list[TorqueActuator], names, free_index):
             if not (0 <= p[0] <= 1 and 0 <= p[2] <= 1):
                 raise InputError(src, f"{field}.{which}", "activation levels must lie in [0, 1]")
             acts.append(p)
-        kind, aux_adr, sec = m.ACTUATOR_TORQUE_GENERATORS, -1, np.zeros(8)
+        kind, aux_adr, sec = m.ACTUATOR_TORQUE_GENERATORS, -1, np.zeros(m.ACTUATOR_F_COLUMNS - m.ACT_SEC_STIFFNESS)
         if a.series_elastic is not None:
             kind, aux_adr, n_aux = m.ACTUATOR_SERIES_ELASTIC, n_aux, n_aux + 2
             sec = _series_elastic_columns(src, f"{field}.series_elastic", a.series_elastic, ext, flex)
@@ -347,7 +347,13 @@ def _series_elastic_columns(src, field, stiffness, ext, flex):
     if k.shape != (2,) or not np.all(np.isfinite(k)) or np.any(k <= 0):
         raise InputError(src, field, f"expected two positive stiffnesses (extensor, flexor) in N·m/rad, got {stiffness!r}")
     floors = (-ext[TG_WMAX], -flex[TG_WMAX])  # (choice) see actuators.series_elastic
-    return np.array([k[0], k[1], *plateau(ext, floors[0]), *plateau(flex, floors[1]), *floors])
+    from handspring.actuators.series_elastic import NO_BRANCH, velocity_factor
+
+    def columns(row, floor):  # ω_peak, F(ω_peak), slope: see ACT_PLATEAU
+        peak, slope = plateau(row, floor)
+        return peak, (velocity_factor(peak, row)[0] if peak > NO_BRANCH else 0.0), slope
+
+    return np.array([k[0], k[1], *columns(ext, floors[0]), *columns(flex, floors[1]), *floors])
 
 
 
