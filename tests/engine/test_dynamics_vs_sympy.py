@@ -2,11 +2,13 @@
 
 For open chains the engine forms M(q) and the forcing Q(q, q̇) - h(q, q̇)
 (gravity + springs - velocity products) so that M q̈ = forcing
-(``data.mats[0]`` and ``data.gen[GEN_QFRC_TOTAL]`` after ``forward``). Kane's
+(``data.mats[0]`` and ``data.gen[GEN_QFRC_TOTAL]`` from ``mass_matrix_and_forcing``),
+while ``forward`` solves them for q̈ without forming M (articulated bodies). Kane's
 method derives the same two objects symbolically from the positions alone,
 so agreement at random states (q, q̇) checks the Jacobians, the mass-matrix
 assembly, the Coriolis/centripetal bias, the gravity and the spring forces at
-once.
+once; q̈ from ``forward`` against the solve of SymPy's M q̈ = forcing checks the
+articulated-body algorithm.
 
 Conventions (the engine's, reproduced in the SymPy model): a revolute
 coordinate is the child's angle relative to its parent beyond ``angle0``
@@ -29,8 +31,8 @@ import pytest
 import sympy as sp
 from sympy.physics import mechanics as me
 
-from handspring.engine.data import GEN_QFRC_TOTAL, make_data
-from handspring.engine.forward import forward
+from handspring.engine.data import GEN_QDD, GEN_QFRC_TOTAL, make_data
+from handspring.engine.forward import forward, mass_matrix_and_forcing
 from handspring.spec import Body, CoordinateSpring, ModelSpec, Prismatic, Revolute, compile_model
 
 GRAVITY = (0.7, -9.5)  # m/s², deliberately not along -y
@@ -133,9 +135,11 @@ def engine_matrices(model, index, chain, q, u):
     data = make_data(model)
     status = forward(model, data, 0.0, y, np.zeros(0, np.int64))
     assert status == 0
+    qdd = np.array([data.gen[GEN_QDD, model.free_coord[j]] for j in order])  # articulated-body solve
+    mass_matrix_and_forcing(model, data, n)
     mass = data.mats[0][:n, :n][np.ix_(order, order)]
     forcing = data.gen[GEN_QFRC_TOTAL][:n][order]
-    return mass, forcing
+    return mass, forcing, qdd
 
 
 @pytest.fixture(scope="module", params=["revolute", "prismatic"])
@@ -157,7 +161,7 @@ def test_mass_matrix_matches_kane(case):
     relative to the largest entry. M is also symmetric positive definite."""
     chain, model, index, mass_s, _ = case
     for q, u in _states(1, len(chain)):
-        m_engine, _ = engine_matrices(model, index, chain, q, u)
+        m_engine, _, _ = engine_matrices(model, index, chain, q, u)
         m_sympy = np.array(mass_s(q, u), float)
         scale = np.abs(m_sympy).max()
         np.testing.assert_allclose(m_engine, m_sympy, rtol=1e-10, atol=1e-10 * scale)
@@ -174,14 +178,25 @@ def test_forcing_matches_kane(case):
     spring terms."""
     chain, model, index, _, forcing_s = case
     for q, u in _states(2, len(chain)):
-        _, f_engine = engine_matrices(model, index, chain, q, u)
+        _, f_engine, _ = engine_matrices(model, index, chain, q, u)
         f_sympy = np.array(forcing_s(q, u), float).ravel()
         scale = np.abs(f_sympy).max()
         np.testing.assert_allclose(f_engine, f_sympy, rtol=1e-10, atol=1e-10 * scale)
         # the velocity-dependent part alone (subtract the same state at rest)
-        _, f_rest = engine_matrices(model, index, chain, q, np.zeros_like(u))
+        _, f_rest, _ = engine_matrices(model, index, chain, q, np.zeros_like(u))
         f_sympy_rest = np.array(forcing_s(q, np.zeros_like(u)), float).ravel()
         vel_part = f_sympy - f_sympy_rest
         vel_scale = np.abs(vel_part).max()
         assert vel_scale > 0.1  # N·m or N: velocity terms are not negligible at these speeds
         np.testing.assert_allclose(f_engine - f_rest, vel_part, rtol=1e-10, atol=1e-10 * vel_scale)
+
+
+def test_accelerations_match_kane(case):
+    """q̈ of the forward pass (articulated-body algorithm, no M formed) equals
+    the solution of Kane's M q̈ = forcing at 5 random states, to 1e-10 relative
+    to the largest acceleration."""
+    chain, model, index, mass_s, forcing_s = case
+    for q, u in _states(3, len(chain)):
+        _, _, qdd = engine_matrices(model, index, chain, q, u)
+        expected = np.linalg.solve(np.array(mass_s(q, u), float), np.array(forcing_s(q, u), float).ravel())
+        np.testing.assert_allclose(qdd, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())

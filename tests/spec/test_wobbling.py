@@ -28,7 +28,7 @@ import pytest
 
 from handspring.apparatus.landing_mat import MatLayers, add_landing_mat, interface_contacts
 from handspring.engine.data import CT_GAP, FR_ANGLE, FR_COS, FR_SIN, FR_X, FR_Y, make_data
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward, mass_matrix_and_forcing
 from handspring.engine.model import (
     CONTACT_DAMPING,
     CONTACT_STIFFNESS,
@@ -88,6 +88,7 @@ def energy_terms(model, t, y, mode):
     """(kinetic, gravitational, spring, contact) energy (J) at one sample."""
     data = make_data(model)
     assert forward(model, data, t, y, mode) == 0
+    mass_matrix_and_forcing(model, data, model.n_free)
     n = model.n_free
     qd = y[n:2 * n]
     kinetic = 0.5 * qd @ data.mats[0][:n, :n] @ qd

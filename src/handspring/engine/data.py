@@ -16,7 +16,8 @@ from handspring.engine.model import Model
 
 # rows of Data.gen (each of length nf; force rows are over the Jacobian columns)
 (GEN_Q, GEN_QD, GEN_QDD, GEN_BIAS, GEN_QFRC_GRAVITY, GEN_QFRC_SPRING, GEN_QFRC_CONTACT,
- GEN_QFRC_FRICTION, GEN_QFRC_TOTAL, GEN_SOLVE, GEN_QFRC_ACTUATOR) = range(11)
+ GEN_QFRC_FRICTION, GEN_QFRC_TOTAL, GEN_SOLVE, GEN_QFRC_ACTUATOR, GEN_QFRC_APPLIED) = range(12)
+GEN_ROWS = 12
 # columns of Data.frame
 (FR_ANGLE, FR_COS, FR_SIN, FR_X, FR_Y, FR_OMEGA, FR_VX, FR_VY, FR_ALPHA, FR_AX, FR_AY,
  FR_FX, FR_FY, FR_MZ) = range(14)
@@ -28,6 +29,12 @@ FRI_VT, FRI_FN_SUM, FRI_HOLD = range(3)
 # moment of inertia) and the unit twist of the frame's coordinate (ω, origin velocity x, y)
 CR_MASS, CR_HX, CR_HY, CR_INERTIA, CR_TWIST_W, CR_TWIST_VX, CR_TWIST_VY = range(7)
 CR_COLUMNS = 7
+# columns of Data.aba: articulated inertia about the world origin (symmetric 3×3 over
+# (ω, v_x, v_y): entries 00, 01, 02, 11, 12, 22), articulated bias wrench (moment about the
+# origin, force x, y), U = I·s, D = sᵀU, u = τ - sᵀp, and the acceleration from the free q̈
+(AB_I00, AB_I01, AB_I02, AB_I11, AB_I12, AB_I22, AB_PZ, AB_PX, AB_PY, AB_UW, AB_UX, AB_UY,
+ AB_D, AB_TAU, AB_AW, AB_AX, AB_AY) = range(17)
+AB_COLUMNS = 17
 # rows of Data.aux
 AUX_VALUE, AUX_RATE = 0, 1
 # columns of Data.actuator
@@ -35,17 +42,19 @@ ACTD_TORQUE, ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_OMEGA_EXTENSOR, ACTD_OMEGA_FLEXOR 
 
 
 class Data(NamedTuple):
-    gen: np.ndarray  # (11, nf) generalised quantities: q, q̇, q̈ (SI, rad), bias, forces per source,
-    #                  total force, solve scratch, actuator forces
+    gen: np.ndarray  # (12, nf) generalised quantities: q, q̇, q̈ (SI, rad), bias, forces per source,
+    #                  total force (applied + gravity - bias), solve scratch, actuator forces,
+    #                  applied force (springs, contacts, friction, actuators)
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
     crba: np.ndarray  # (nf, 7) scratch of the composite-rigid-body mass matrix (CR_* columns)
+    aba: np.ndarray  # (nf, 17) scratch of the articulated-body solve (AB_* columns)
     frame: np.ndarray  # (nf, 14) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
     #                    origin velocity x, y (m/s), α and origin acceleration x, y from the
     #                    accelerations without a column plus velocity products, and the
     #                    external point forces on the frame: force x, y (N), moment about its
     #                    origin (N·m)
     frame_jac: np.ndarray  # (nf, 3, nf) rows vx, vy, ω of each frame origin; columns per colmap
-    mats: np.ndarray  # (2, nf, nf): [0] mass matrix over the columns, [1] Cholesky scratch
+    mats: np.ndarray  # (2, nf, nf): [0] mass matrix over the columns (mass_matrix_and_forcing), [1] scratch
     contact: np.ndarray  # (nc, 10) gap d (m, <0 penetration), v_n, v_t (m/s, relative to the
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
     #                      tangential position s = (P - O)·t along the surface (m)
@@ -63,7 +72,8 @@ def make_data(model: Model) -> Data:
     frame = np.zeros((nf, 14))
     frame[:, FR_COS] = 1.0
     return Data(
-        gen=np.zeros((11, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)), frame=frame,
+        gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
+        aba=np.zeros((nf, AB_COLUMNS)), frame=frame,
         frame_jac=np.zeros((nf, 3, nf)), mats=np.zeros((2, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),

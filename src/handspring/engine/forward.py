@@ -11,11 +11,14 @@ the bias h::
     M q̈ = Q_gravity + Q_spring + Q_contact + Q_friction - h (+ λ on locked columns)
 
 A sticking two-state friction element locks its coordinate (q̈ = 0) and its
-holding force is λ = (M q̈)_l - (Q - h)_l.
+holding force is λ = (M q̈)_l - (Q - h)_l. The forward pass solves these
+equations by the articulated-body algorithm (:mod:`handspring.engine.articulated`)
+without forming M; :func:`mass_matrix_and_forcing` builds M and Q - h explicitly.
 """
 
 from __future__ import annotations
 
+from handspring.engine.articulated import articulated_solve
 from handspring.engine.data import (
     AUX_RATE,
     AUX_VALUE,
@@ -23,12 +26,12 @@ from handspring.engine.data import (
     FR_FX,
     FR_FY,
     FR_MZ,
-    FRI_HOLD,
     GEN_BIAS,
     GEN_Q,
     GEN_QD,
     GEN_QDD,
     GEN_QFRC_ACTUATOR,
+    GEN_QFRC_APPLIED,
     GEN_QFRC_CONTACT,
     GEN_QFRC_FRICTION,
     GEN_QFRC_GRAVITY,
@@ -38,7 +41,6 @@ from handspring.engine.data import (
 )
 from handspring.engine.jit import kernel
 from handspring.engine.kinematics import STATUS_OK, evaluate_drivers, frame_kinematics, mass_matrix_and_bias
-from handspring.engine.linalg import cholesky_inplace, cholesky_solve_inplace
 from handspring.engine.model import (
     CONTACT_MAX_PENETRATION,
     FRAME_FREE_INDEX,
@@ -71,8 +73,9 @@ def load_state(model, data, y):
 @kernel
 def collect_forces(model, data, t, mode, ncol):
     """Force stage at time t (s): every force element into its own
-    generalised-force row, then their sum minus the bias into the total row.
-    Point forces are also collected per frame (``FR_FX``, ``FR_FY``, ``FR_MZ``)."""
+    generalised-force row and their sum into ``GEN_QFRC_APPLIED`` (gravity and
+    the inertial bias are not in it). Point forces are also collected per
+    frame (``FR_FX``, ``FR_FY``, ``FR_MZ``)."""
     for k in range(model.n_frame):
         data.frame[k, FR_FX] = 0.0
         data.frame[k, FR_FY] = 0.0
@@ -84,10 +87,20 @@ def collect_forces(model, data, t, mode, ncol):
     friction_forces(model, data, mode, ncol)
     g = data.gen
     for j in range(ncol):
-        g[GEN_QFRC_TOTAL, j] = (
-            g[GEN_QFRC_GRAVITY, j] + g[GEN_QFRC_SPRING, j] + g[GEN_QFRC_CONTACT, j] + g[GEN_QFRC_FRICTION, j]
-            + g[GEN_QFRC_ACTUATOR, j] - g[GEN_BIAS, j]
-        )
+        g[GEN_QFRC_APPLIED, j] = (g[GEN_QFRC_SPRING, j] + g[GEN_QFRC_CONTACT, j] + g[GEN_QFRC_FRICTION, j]
+                                  + g[GEN_QFRC_ACTUATOR, j])
+
+
+@kernel
+def mass_matrix_and_forcing(model, data, ncol):
+    """M (``data.mats[0]``) and the total force Q - h (``GEN_QFRC_TOTAL``) over
+    the Jacobian columns, after the force stage: the explicit form of the
+    equations that the articulated-body solve of :func:`forward` does not build
+    (inverse dynamics, tests)."""
+    mass_matrix_and_bias(model, data, ncol)
+    g = data.gen
+    for j in range(ncol):
+        g[GEN_QFRC_TOTAL, j] = g[GEN_QFRC_APPLIED, j] + g[GEN_QFRC_GRAVITY, j] - g[GEN_BIAS, j]
 
 
 @kernel(inline=True)
@@ -100,39 +113,17 @@ def locked_column(model, mode, r):
 
 @kernel
 def solve_accelerations(model, data, mode):
-    """Acceleration stage: q̈ of the free coordinates, locked ones held at 0,
-    and the holding forces of sticking elements."""
-    n = model.n_free
-    mass = data.mats[0]
-    chol = data.mats[1]
+    """Acceleration stage: q̈ of the free coordinates (articulated-body solve),
+    locked ones held at 0, and the holding forces of sticking elements."""
     x = data.gen[GEN_SOLVE]
-    total = data.gen[GEN_QFRC_TOTAL]
-    for i in range(n):
-        x[i] = total[i]
-        for j in range(n):
-            chol[i, j] = mass[i, j]
-    for r in range(model.n_friction):
-        lcol = locked_column(model, mode, r)
-        if lcol >= 0:  # q̈_l = 0: replace row and column by the identity
-            for j in range(n):
-                chol[lcol, j] = 0.0
-                chol[j, lcol] = 0.0
-            chol[lcol, lcol] = 1.0
-            x[lcol] = 0.0
-    if not cholesky_inplace(chol, n):
+    status = articulated_solve(model, data, data.gen[GEN_QFRC_APPLIED], mode, True, x)
+    if status != STATUS_OK:
         return STATUS_SINGULAR_MASS
-    cholesky_solve_inplace(chol, x, n)
-    for j in range(n):
+    for j in range(model.n_free):
         data.gen[GEN_QDD, model.free_coord[j]] = x[j]
     for r in range(model.n_friction):
-        lcol = locked_column(model, mode, r)
-        if lcol < 0:
-            continue
-        s = -total[lcol]
-        for j in range(n):
-            s += mass[lcol, j] * x[j]
-        data.friction[r, FRI_HOLD] = s
-        split_holding_force(model, data, mode, r)
+        if locked_column(model, mode, r) >= 0:
+            split_holding_force(model, data, mode, r)
     return STATUS_OK
 
 
@@ -145,7 +136,6 @@ def forward(model, data, t, y, mode):
         return status
     n = model.n_free
     frame_kinematics(model, data, n)
-    mass_matrix_and_bias(model, data, n)
     collect_forces(model, data, t, mode, n)
     for i in range(model.n_contact):
         if mode[i] == 1 and data.contact[i, CT_GAP] < -model.contact_f[i, CONTACT_MAX_PENETRATION]:

@@ -27,10 +27,10 @@ stick; failing that, the hand slides the way F_s was holding it back.
 
 from __future__ import annotations
 
-from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, FRI_VT, GEN_SOLVE
+from handspring.engine.articulated import articulated_solve
+from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, FRI_VT, GEN_QFRC_TOTAL, GEN_SOLVE
 from handspring.engine.forward import forward
 from handspring.engine.jit import kernel
-from handspring.engine.linalg import cholesky_inplace, cholesky_solve_inplace
 from handspring.engine.model import (
     FRAME_FREE_INDEX,
     FRICTION_CONTACT_ADR,
@@ -137,15 +137,12 @@ def try_stick(model, data, t, y, mode, r, y_try, mode_try):
     if status != 0:
         return False, 0.0, 0.0, status
     lcol = model.frame_i[model.friction_i[r, FRICTION_LOCK_COORD], FRAME_FREE_INDEX]
+    unit = data.gen[GEN_QFRC_TOTAL]  # scratch: forward() is re-run below
     z = data.gen[GEN_SOLVE]
-    chol = data.mats[1]
     for i in range(n):
-        z[i] = 1.0 if i == lcol else 0.0
-        for j in range(n):
-            chol[i, j] = data.mats[0, i, j]
-    if not cholesky_inplace(chol, n):
+        unit[i] = 1.0 if i == lcol else 0.0
+    if articulated_solve(model, data, unit, mode, False, z) != 0:  # z = M⁻¹ e_l (other locks held)
         return False, 0.0, 0.0, 2
-    cholesky_solve_inplace(chol, z, n)
     impulse = -y[n + lcol] / z[lcol]
     for i in range(y.shape[0]):
         y_try[i] = y[i]

@@ -30,9 +30,9 @@ from handspring.engine.data import (
     GEN_QDD,
     GEN_QFRC_TOTAL,
 )
-from handspring.engine.forward import collect_forces, forward
+from handspring.engine.forward import collect_forces, forward, mass_matrix_and_forcing
 from handspring.engine.jit import copy_into, kernel
-from handspring.engine.kinematics import frame_kinematics, group_momentum, mass_matrix_and_bias
+from handspring.engine.kinematics import frame_kinematics, group_momentum
 from handspring.engine.loads import joint_reactions
 
 
@@ -84,8 +84,8 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
         for k in range(nf):
             data.colmap[k] = k
         frame_kinematics(model, data, nf)
-        mass_matrix_and_bias(model, data, nf)
         collect_forces(model, data, t[s], mode[s], nf)
+        mass_matrix_and_forcing(model, data, nf)
         for i in range(nf):
             acc = -data.gen[GEN_QFRC_TOTAL, i]
             for j in range(nf):

@@ -1,0 +1,206 @@
+"""Accelerations by the articulated-body algorithm (Featherstone, *Rigid Body
+Dynamics Algorithms*, 2008, ch. 7), planar, O(frames).
+
+Solves M q̈ = τ - h + Q_gravity over the free columns without forming M:
+one pass from the leaves to the root builds each subtree's articulated
+inertia and bias wrench, one pass from the root out gives the accelerations.
+On a tree of 20 coordinates this costs a third of forming M (composite
+rigid bodies) and factorising it.
+
+Spatial quantities are planar, in world coordinates about the world origin O:
+a twist (ω, v_x, v_y) is the angular velocity and the velocity of the body
+point at O; a wrench (n, f_x, f_y) the moment about O and the force. The unit
+twist s of a coordinate is (1, y, -x) for a revolute joint at (x, y) and
+(0, u_x, u_y) for a prismatic joint along the world axis u.
+
+The velocity-product and prescribed-acceleration terms need no spatial cross
+products here: frame kinematics already gives every frame's acceleration with
+the free q̈ set to zero (α⁰, a⁰ of ``data.frame``), so each body's bias wrench
+is the one that produces that acceleration against gravity, and the free q̈
+add s·q̈ along the tree. A column with a known acceleration (prescribed, or
+locked by sticking friction, q̈ = 0) is rigid in the inward pass; for a
+locked column the pass out also gives the generalised force that holds it.
+"""
+
+from __future__ import annotations
+
+from handspring.engine.data import (
+    AB_AW,
+    AB_AX,
+    AB_AY,
+    AB_D,
+    AB_I00,
+    AB_I01,
+    AB_I02,
+    AB_I11,
+    AB_I12,
+    AB_I22,
+    AB_PX,
+    AB_PY,
+    AB_PZ,
+    AB_TAU,
+    AB_UW,
+    AB_UX,
+    AB_UY,
+    FR_ALPHA,
+    FR_AX,
+    FR_AY,
+    FR_OMEGA,
+    FR_X,
+    FR_Y,
+    FRI_HOLD,
+)
+from handspring.engine.jit import kernel
+from handspring.engine.kinematics import point_world
+from handspring.engine.model import (
+    FRAME_COM_X,
+    FRAME_COM_Y,
+    FRAME_FREE_INDEX,
+    FRAME_INERTIA,
+    FRAME_MASS,
+    FRAME_PARENT,
+    FRICTION_LOCK_COORD,
+    FRICTION_STATE_STICK,
+)
+
+STATUS_SINGULAR = 2  # an articulated inertia with sᵀ I s <= 0: a massless subtree on a free coordinate
+
+
+@kernel(inline=True)
+def unit_twist(data, k, col):
+    """(ω, v_x, v_y) of frame k's coordinate at unit rate, about the world origin."""
+    w = data.frame_jac[k, 2, col]
+    return w, data.frame_jac[k, 0, col] + w * data.frame[k, FR_Y], data.frame_jac[k, 1, col] - w * data.frame[k, FR_X]
+
+
+@kernel(inline=True)
+def _body_inertia(model, data, k, with_bias):
+    """Set frame k's rows of ``data.aba`` to its own body: spatial inertia about O
+    and (``with_bias``) the wrench that gives it the known acceleration against gravity."""
+    ab = data.aba
+    for c in range(AB_I00, AB_PY + 1):
+        ab[k, c] = 0.0
+    m = model.frame_f[k, FRAME_MASS]
+    ic = model.frame_f[k, FRAME_INERTIA]
+    if m == 0.0 and ic == 0.0:
+        return
+    cx, cy, rx, ry = point_world(data, k, model.frame_f[k, FRAME_COM_X], model.frame_f[k, FRAME_COM_Y])
+    ab[k, AB_I00] = ic + m * (cx * cx + cy * cy)
+    ab[k, AB_I01] = -m * cy
+    ab[k, AB_I02] = m * cx
+    ab[k, AB_I11] = m
+    ab[k, AB_I22] = m
+    if with_bias:
+        fr = data.frame
+        om = fr[k, FR_OMEGA]
+        al = fr[k, FR_ALPHA]
+        fx = m * (fr[k, FR_AX] - al * ry - om * om * rx - model.gravity[0])
+        fy = m * (fr[k, FR_AY] + al * rx - om * om * ry - model.gravity[1])
+        ab[k, AB_PZ] = ic * al + cx * fy - cy * fx
+        ab[k, AB_PX] = fx
+        ab[k, AB_PY] = fy
+
+
+@kernel(inline=True)
+def _project(ab, k, w, vx, vy, tau):
+    """Articulate frame k's subtree across its free coordinate (twist s, force τ):
+    store U = I s, D = sᵀU, u = τ - sᵀp, then I -= U Uᵀ/D and p += U u/D.
+    Returns False if D <= 0."""
+    uw = ab[k, AB_I00] * w + ab[k, AB_I01] * vx + ab[k, AB_I02] * vy
+    ux = ab[k, AB_I01] * w + ab[k, AB_I11] * vx + ab[k, AB_I12] * vy
+    uy = ab[k, AB_I02] * w + ab[k, AB_I12] * vx + ab[k, AB_I22] * vy
+    d = w * uw + vx * ux + vy * uy
+    if d <= 0.0:  # NaN passes: a trial step that diverged is rejected by the integrator, not here
+        return False
+    u = tau - (w * ab[k, AB_PZ] + vx * ab[k, AB_PX] + vy * ab[k, AB_PY])
+    ab[k, AB_UW] = uw
+    ab[k, AB_UX] = ux
+    ab[k, AB_UY] = uy
+    ab[k, AB_D] = d
+    ab[k, AB_TAU] = u
+    inv = 1.0 / d
+    ab[k, AB_I00] -= uw * uw * inv
+    ab[k, AB_I01] -= uw * ux * inv
+    ab[k, AB_I02] -= uw * uy * inv
+    ab[k, AB_I11] -= ux * ux * inv
+    ab[k, AB_I12] -= ux * uy * inv
+    ab[k, AB_I22] -= uy * uy * inv
+    g = u * inv
+    ab[k, AB_PZ] += uw * g
+    ab[k, AB_PX] += ux * g
+    ab[k, AB_PY] += uy * g
+    return True
+
+
+@kernel(inline=True)
+def _add_to_parent(ab, k, p):
+    for c in range(AB_I00, AB_PY + 1):
+        ab[p, c] += ab[k, c]
+
+
+@kernel(inline=True)
+def locking_element(model, mode, col):
+    """Friction element whose stiction locks free column ``col``, or -1."""
+    for r in range(model.n_friction):
+        if mode[model.n_contact + r] == FRICTION_STATE_STICK:
+            if model.frame_i[model.friction_i[r, FRICTION_LOCK_COORD], FRAME_FREE_INDEX] == col:
+                return r
+    return -1
+
+
+@kernel
+def articulated_solve(model, data, tau, mode, with_bias, qdd):
+    """Free-column accelerations of M q̈ = τ - h + Q_g (``with_bias``) or M q̈ = τ.
+
+    ``tau`` (n_free,): applied generalised forces over the free columns.
+    Columns locked by sticking friction elements of ``mode`` are held at
+    q̈ = 0 and their holding force (M q̈ + h - Q_g)_l - τ_l goes to
+    ``data.friction[r, FRI_HOLD]``. Writes ``qdd`` (n_free,). Returns 0 or
+    STATUS_SINGULAR. Needs frame kinematics over the free columns.
+    """
+    ab = data.aba
+    nf = model.n_frame
+    for k in range(nf):
+        _body_inertia(model, data, k, with_bias)
+    for k in range(nf - 1, -1, -1):
+        col = data.colmap[k]
+        if col >= 0 and locking_element(model, mode, col) < 0:
+            w, vx, vy = unit_twist(data, k, col)
+            if not _project(ab, k, w, vx, vy, tau[col]):
+                return STATUS_SINGULAR
+        p = model.frame_i[k, FRAME_PARENT]
+        if p >= 0:
+            _add_to_parent(ab, k, p)
+    for k in range(nf):
+        p = model.frame_i[k, FRAME_PARENT]
+        aw = ab[p, AB_AW] if p >= 0 else 0.0
+        ax = ab[p, AB_AX] if p >= 0 else 0.0
+        ay = ab[p, AB_AY] if p >= 0 else 0.0
+        col = data.colmap[k]
+        if col >= 0:
+            w, vx, vy = unit_twist(data, k, col)
+            r = locking_element(model, mode, col)
+            if r < 0:
+                a = (ab[k, AB_TAU] - (ab[k, AB_UW] * aw + ab[k, AB_UX] * ax + ab[k, AB_UY] * ay)) / ab[k, AB_D]
+                qdd[col] = a
+                aw += w * a
+                ax += vx * a
+                ay += vy * a
+            else:
+                qdd[col] = 0.0
+                data.friction[r, FRI_HOLD] = _held_force(ab, k, w, vx, vy, aw, ax, ay) - tau[col]
+        ab[k, AB_AW] = aw
+        ab[k, AB_AX] = ax
+        ab[k, AB_AY] = ay
+    return 0
+
+
+@kernel(inline=True)
+def _held_force(ab, k, w, vx, vy, aw, ax, ay):
+    """sᵀ (I a + p) of a rigid (unprojected) subtree k moving with acceleration a."""
+    fz = ab[k, AB_I00] * aw + ab[k, AB_I01] * ax + ab[k, AB_I02] * ay + ab[k, AB_PZ]
+    fx = ab[k, AB_I01] * aw + ab[k, AB_I11] * ax + ab[k, AB_I12] * ay + ab[k, AB_PX]
+    fy = ab[k, AB_I02] * aw + ab[k, AB_I12] * ax + ab[k, AB_I22] * ay + ab[k, AB_PY]
+    return w * fz + vx * fx + vy * fy
+
+
