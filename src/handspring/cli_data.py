@@ -13,20 +13,27 @@ from handspring.errors import InputError
 trials_app = typer.Typer(help="Inspect and regenerate trials.", no_args_is_help=True)
 
 
-def load_any_trial(spec: str):
-    """A vault or landing trial from a path or demo:NAME: ("vault"|"landing", trial)."""
+def resolve_any_trial(spec: str):
+    """("vault"|"landing", TOML path) of a trial path or demo:NAME."""
     from handspring.tomlfiles import read_toml
-    from handspring.trials.landing_trial import load_landing_trial, resolve_landing_trial
-    from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+    from handspring.trials.landing_trial import resolve_landing_trial
+    from handspring.trials.vault_trial import resolve_trial
 
     if spec.startswith("demo:landing-"):
-        return "landing", load_landing_trial(resolve_landing_trial(spec))
+        return "landing", resolve_landing_trial(spec)
     if spec.startswith("demo:"):
-        return "vault", load_vault_trial(resolve_trial(spec))
-    kind = read_toml(spec).get("trial", {}).get("kind")
-    if kind == "landing":
-        return "landing", load_landing_trial(spec)
-    return "vault", load_vault_trial(resolve_trial(spec))
+        return "vault", resolve_trial(spec)
+    path = resolve_trial(spec)
+    return ("landing" if read_toml(path).get("trial", {}).get("kind") == "landing" else "vault"), path
+
+
+def load_any_trial(spec: str):
+    """A vault or landing trial from a path or demo:NAME: ("vault"|"landing", trial)."""
+    from handspring.trials.landing_trial import load_landing_trial
+    from handspring.trials.vault_trial import load_vault_trial
+
+    kind, path = resolve_any_trial(spec)
+    return kind, (load_landing_trial(path) if kind == "landing" else load_vault_trial(path))
 
 
 @trials_app.command("show")
@@ -153,27 +160,42 @@ def report_cmd(directory: Path = typer.Argument(..., help="a simulation, match o
 
 
 def animate_cmd(result: Path = typer.Argument(..., help="a result saved with --save (.npz or .csv)"),
-                out: Path = typer.Option(..., help="animation file: .gif (or .mp4 with ffmpeg)"),
+                out: Path = typer.Option(..., help="animation file: .gif or .mp4"),
+                vs: str | None = typer.Option(None, help="trial whose recorded figure is drawn too (TOML or demo:NAME)"),
                 sequence_out: Path | None = typer.Option(None, "--sequence", help="also write a graphics sequence "
-                                                         "(PNG, stick figures left to right)"),
+                                                         "(PNG; with --vs recorded above, simulated below)"),
                 force: bool = typer.Option(False, help="overwrite existing files")):
-    """Animate the stick figure, the surface and the contact force of a saved result."""
+    """Animate the stick figure, the surface and the contact force of a saved result (and a recorded figure)."""
+    from rich.progress import Progress
+
     from handspring.export.results import load_result
-    from handspring.viz.animation import animate, sequence
+    from handspring.viz.animation import animate, check_outputs, sequence
 
     try:
         refuse_overwrite(force, out, sequence_out)
         saved = load_result(result)
-        from rich.progress import Progress
-
+        check_outputs(saved.meta, out, sequence_out)
+        recorded = _recorded(saved, vs) if vs else None
+        if sequence_out is not None:  # quick: its input errors show before the long render
+            sequence(saved.columns, saved.meta, sequence_out, recorded=recorded)
         with Progress(transient=True, console=console) as bar:
             task = bar.add_task("rendering frames", total=None)
-            animate(saved.columns, saved.meta, out, progress=lambda i, n: bar.update(task, completed=i + 1, total=n))
-        if sequence_out is not None:
-            sequence(saved.columns, saved.meta, sequence_out)
+            animate(saved.columns, saved.meta, out, progress=lambda i, n: bar.update(task, completed=i + 1, total=n),
+                    recorded=recorded)
     except InputError as exc:
         fail(exc)
-    console.print(f"wrote {out}" + (f" and {sequence_out}" if sequence_out else ""))
+    console.print(f"wrote {out}" + (f" and {sequence_out}" if sequence_out else "")
+                  + (f" (recorded figure: {recorded.label})" if recorded else ""))
+
+
+def _recorded(saved, vs: str):
+    """The recorded figure of trial ``vs`` for the saved result (viz.animation.Recorded)."""
+    from handspring.models.recorded_pose import recorded_for
+    from handspring.viz.animation import Recorded
+
+    kind, path = resolve_any_trial(vs)
+    trial = load_any_trial(str(path))[1]
+    return Recorded(*recorded_for(saved, kind, trial, path), label=trial.origin_label)
 
 
 @trials_app.command("import")

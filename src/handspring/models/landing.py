@@ -232,16 +232,16 @@ def touchdown_state(model, index, frames, params: LandingParameters, vault: str)
     # trunk ω = root ω + ankle, knee and hip coordinate rates (frames chain foot → trunk)
     y[n + col[f"{ROOT}_angle"]] = -(y[n + col["ankle"]] + y[n + col["knee"]] + y[n + col["hip"]])
     data = make_data(model)
-    _kinematics(model, data, y)
+    landing_kinematics(model, data, y)
     _, _, vx, vy, _, _ = group_momentum(model, data, frames)
     y[n + col[f"{ROOT}_x"]] = d * ic.horizontal_velocity - vx
     y[n + col[f"{ROOT}_y"]] = -ic.vertical_velocity - vy
-    _kinematics(model, data, y)
+    landing_kinematics(model, data, y)
     contact_kinematics(model, data)
     gaps = data.contact[:, CT_GAP].copy()
     first = int(np.argmin(gaps))
     y[col[f"{ROOT}_y"]] -= gaps[first] + TOUCHDOWN_PENETRATION
-    _kinematics(model, data, y)
+    landing_kinematics(model, data, y)
     contact_kinematics(model, data)
     mode0 = np.zeros(mode_size(model), np.int64)
     mode0[first] = 1
@@ -253,7 +253,9 @@ def touchdown_state(model, index, frames, params: LandingParameters, vault: str)
     return y, mode0
 
 
-def _kinematics(model, data, y):
+def landing_kinematics(model, data, y):
+    """Positions, velocities and Jacobians of every frame at state ``y`` (drivers at t = 0:
+    the landing model's only driven coordinates are the constant bone welds)."""
     load_state(model, data, y)
     evaluate_drivers(model, data, 0.0)
     frame_kinematics(model, data, model.n_free)

@@ -177,28 +177,19 @@ def initial_state(model, index, frames, trial, joints0: dict | None = None) -> n
 
     Table, knuckle and shoulder spring start at rest at their rest values;
     torque-driven joints start at ``joints0[joint] = (q, q̇)`` (the recorded
-    values); the hand's position, orientation and their rates are solved for.
+    values); the hand's position, orientation and their rates are solved for
+    (:func:`solve_trunk_angle`, :func:`solve_com`).
     """
     ini = trial.initial
     n = model.n_free
     col = {name: index.free_column(name) for name in index.free}
-    trunk = index.frames["upper_trunk"]
     data = make_data(model)
     y = np.zeros(2 * n)
     for joint, (q, qd) in (joints0 or {}).items():
         y[col[joint]] = q
         y[n + col[joint]] = qd
-    kinematics_at(model, data, ini.time, y)
-    # trunk world angle = hand_angle + (prescribed rotations); headward axis = frame angle + π
-    y[col["hand_angle"]] = ini.trunk_angle - (data.frame[trunk, FR_ANGLE] + math.pi)
-    y[n + col["hand_angle"]] = ini.trunk_angular_velocity - data.frame[trunk, FR_OMEGA]
-    kinematics_at(model, data, ini.time, y)
-    x, yy, vx, vy, _, _ = group_momentum(model, data, frames)
-    # the hand slides translate the whole gymnast: shift position and velocity
-    y[col["hand_x"]] = ini.com_position[0] - x
-    y[col["hand_y"]] = ini.com_position[1] - yy
-    y[n + col["hand_x"]] = ini.com_velocity[0] - vx
-    y[n + col["hand_y"]] = ini.com_velocity[1] - vy
+    solve_trunk_angle(model, index, data, ini.time, y, ini.trunk_angle, ini.trunk_angular_velocity)
+    solve_com(model, index, frames, data, ini.time, y, ini.com_position, ini.com_velocity)
     kinematics_at(model, data, ini.time, y)
     contact_kinematics(model, data)
     gaps = data.contact[:, CT_GAP]
@@ -207,6 +198,50 @@ def initial_state(model, index, frames, trial, joints0: dict | None = None) -> n
         raise InputError(f"trial {trial.name}", "initial", f"the {bad} is already on or in the table surface "
                          f"(gap {gaps.min() * 1000:.2f} mm); start the trial just before contact")
     return y
+
+
+def pose_state(model, index, frames, t: float, trunk_angle: float, com_position,
+               shoulder_displacement: float = 0.0) -> np.ndarray:
+    """Position-level state at time ``t`` (s): the prescribed joints at their
+    driven values, table and knuckle at rest (0), the shoulder spring at
+    ``shoulder_displacement`` (m, default its rest length), the hand turned so
+    that the trunk's headward axis is at ``trunk_angle`` (rad, θ_OR) and moved
+    so that the gymnast's CoM is at ``com_position`` (m, world). Every rate is
+    0. The position part of :func:`initial_state`; the recorded vault pose
+    (:mod:`handspring.models.recorded_pose`)."""
+    data = make_data(model)
+    y = np.zeros(2 * model.n_free)
+    y[index.free_column("shoulder_displacement")] = shoulder_displacement
+    solve_trunk_angle(model, index, data, t, y, trunk_angle)
+    solve_com(model, index, frames, data, t, y, com_position)
+    return y
+
+
+def solve_trunk_angle(model, index, data, t, y, trunk_angle, trunk_rate=None) -> None:
+    """Set hand_angle (and, given ``trunk_rate`` rad/s, its rate) in ``y`` so that the upper
+    trunk's headward axis has world angle ``trunk_angle`` (rad) at time ``t``."""
+    n, col = model.n_free, index.free_column("hand_angle")
+    trunk = index.frames["upper_trunk"]
+    kinematics_at(model, data, t, y)
+    # trunk world angle = hand_angle + (prescribed rotations); headward axis = frame angle + π
+    y[col] = trunk_angle - (data.frame[trunk, FR_ANGLE] + math.pi)
+    if trunk_rate is not None:
+        y[n + col] = trunk_rate - data.frame[trunk, FR_OMEGA]
+
+
+def solve_com(model, index, frames, data, t, y, com_position, com_velocity=None) -> None:
+    """Set hand_x, hand_y (and, given ``com_velocity`` m/s, their rates) in ``y`` so that the
+    gymnast's CoM is at ``com_position`` (m, world) at time ``t``; the table at rest."""
+    n = model.n_free
+    cx, cy = index.free_column("hand_x"), index.free_column("hand_y")
+    kinematics_at(model, data, t, y)
+    x, yy, vx, vy, _, _ = group_momentum(model, data, frames)
+    # the hand slides translate the whole gymnast: shift position and velocity
+    y[cx] = com_position[0] - x
+    y[cy] = com_position[1] - yy
+    if com_velocity is not None:
+        y[n + cx] = com_velocity[0] - vx
+        y[n + cy] = com_velocity[1] - vy
 
 
 @dataclass

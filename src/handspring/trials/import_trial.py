@@ -1,7 +1,9 @@
 """A vault trial from imported joint angles and a template trial (``handspring trials import``).
 
 The template supplies what a joint-angle file does not: the initial CoM and
-trunk state, the table information and the measured outcome. The imported
+trunk state, the table information and the measured outcome and histories,
+except the template's recorded pose (trunk angle, CoM position), which
+describes the template's body, not the imported one, and is dropped. The imported
 angles replace the template's (shoulder, wrist, hip, knee; all four needed),
 on the imported time axis, which must cover the template's initial instant.
 With ``smooth="gcv"`` each angle is replaced by its GCV quintic smoothing
@@ -21,7 +23,7 @@ from handspring.trials.importers import VAULT_JOINTS, read_angles
 def import_vault_trial(source, template: str, smooth: str = "gcv", mapping=None, origin: str = "recorded",
                        forward: str = "X", up: str = "Z", on_joint=None):
     """(VaultTrial, {joint: report}) — see the module docstring."""
-    from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+    from handspring.trials.vault_trial import POSE_HISTORIES, load_vault_trial, resolve_trial
 
     if smooth not in ("gcv", "none"):
         raise InputError("<command line>", "--smooth", f"must be gcv or none, got {smooth!r}")
@@ -48,7 +50,8 @@ def import_vault_trial(source, template: str, smooth: str = "gcv", mapping=None,
         joints[joint] = np.radians(values)
         if on_joint:
             on_joint()
-    kept = {k: np.interp(time, base.time, v, left=np.nan, right=np.nan) for k, v in base.measured_histories.items()}
+    kept = {k: np.interp(time, base.time, v, left=np.nan, right=np.nan) for k, v in base.measured_histories.items()
+            if k not in POSE_HISTORIES}
     description = (f"joint angles imported from {source} ({origin} data; "
                    f"{'GCV quintic smoothing' if smooth == 'gcv' else 'unsmoothed'}); initial state and "
                    f"measurements from {template}" + (" — GENERATED" if origin == "generated" else ""))

@@ -34,8 +34,10 @@ from handspring.trials.splines import QUINTIC_MIN_SAMPLES, fit_quintic
 JOINTS = ("shoulder", "wrist", "hip", "knee")  # prescribed joint angles, rad inside
 # CSV column base name -> unit suffix; degrees become radians on load.
 CSV_REQUIRED = {"time": "s", "shoulder": "deg", "wrist": "deg", "hip": "deg", "knee": "deg"}
-CSV_OPTIONAL = {"shoulder_displacement": "m", "table_angle": "deg", "fingertip_tangential": "m"}
+CSV_OPTIONAL = {"shoulder_displacement": "m", "table_angle": "deg", "fingertip_tangential": "m",
+                "trunk_angle": "deg", "com_x": "m", "com_y": "m"}
 MEASURED_HISTORIES = tuple(CSV_OPTIONAL)  # keys of VaultTrial.measured_histories
+POSE_HISTORIES = ("trunk_angle", "com_x", "com_y")  # the recorded whole-body pose (models.recorded_pose)
 ORIGINS = ("generated", "recorded")
 GENERATED_NOTE = "# generated demonstration data, not a recorded performance"
 _UNIT_NAMES = {"s": "seconds", "deg": "degrees", "m": "metres"}
@@ -239,6 +241,12 @@ class VaultTrial(_Frozen):
             raise InputError(_PYTHON, "initial.time", f"{self.initial.time!r} s is outside the "
                              f"kinematics time range [{float(t0)!r}, {float(t1)!r}] s")
         return self
+
+    @property
+    def origin_label(self) -> str:
+        """Figure-title label: 'trial NAME: GENERATED demonstration data' or 'trial NAME: recorded data'."""
+        return f"trial {self.name}: " + ("GENERATED demonstration data" if self.origin == "generated"
+                                         else "recorded data")
 
     def joint_splines(self, noise_sd: float | dict | None = None) -> dict:
         """Quintic splines of the joint angles: ``{joint: (breaks, coefs)}``, rad vs s.
