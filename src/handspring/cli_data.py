@@ -117,33 +117,55 @@ def export_cmd(result: Path = typer.Argument(..., help="a result saved with --sa
     console.print(f"wrote {out} ({saved.kind}; data origin: {saved.data_origin})")
 
 
-def plot_cmd(result: Path = typer.Argument(..., help="a result saved with --save (.npz or .csv)"),
+def plot_cmd(results: list[Path] = typer.Argument(..., help="one or more results saved with --save (.npz or .csv); "
+                                                  "several vault results are drawn on one comparison figure"),
              out: Path = typer.Option(..., help="figure file (.png, .pdf, .svg)"),
              vs: str | None = typer.Option(None, help="trial to draw beside the result (TOML or demo:NAME)"),
              force: bool = typer.Option(False, help="overwrite an existing file")):
-    """Draw the paper's figures for a saved vault or landing result."""
+    """Draw the paper's figures for a saved vault or landing result (several vault results: Figures 6–7)."""
     from handspring.export.results import load_result
 
     try:
         refuse_overwrite(force, out)
-        saved = load_result(result)
+        saved = [load_result(r) for r in results]
         trial = load_any_trial(vs)[1] if vs else None
-        if saved.kind == "vault":
-            from handspring.viz.plots import plot_vault_columns
-
-            contacts = [k[: -len("_normal_force_N")] for k in saved.columns if k.endswith("_normal_force_N")]
-            measured = dict(trial.measured_histories, time=trial.time) if trial is not None else None
-            origin = trial.origin if trial is not None else saved.meta.get("data_origin", "unknown")
-            plot_vault_columns(saved.columns, contacts, out, measured, saved.meta.get("trial", "?"), origin,
-                               saved.meta.get("friction", "?"))
+        kinds = {s.kind for s in saved}
+        if len(saved) > 1 and kinds != {"vault"}:
+            raise InputError(results[0], "kind", f"several results are compared only for the vault; got {sorted(kinds)}")
+        if len(saved) > 1:
+            _plot_vault_comparison(saved, results, trial, out)
+        elif saved[0].kind == "vault":
+            _plot_vault(saved[0], trial, out)
         else:
             from handspring.viz.landing_plots import LandingColumns, plot_landing
 
-            plot_landing(LandingColumns(saved.columns, saved.meta), out, trial.plot_series() if trial else None,
+            plot_landing(LandingColumns(saved[0].columns, saved[0].meta), out, trial.plot_series() if trial else None,
                          f"vs {trial.origin_label}" if trial else None)
     except InputError as exc:
         fail(exc)
     console.print(f"wrote {out}")
+
+
+def _plot_vault(saved, trial, out):
+    from handspring.viz.plots import plot_vault_columns
+
+    contacts = [k[: -len("_normal_force_N")] for k in saved.columns if k.endswith("_normal_force_N")]
+    measured = dict(trial.measured_histories, time=trial.time) if trial is not None else None
+    origin = trial.origin if trial is not None else saved.meta.get("data_origin", "unknown")
+    plot_vault_columns(saved.columns, contacts, out, measured, saved.meta.get("trial", "?"), origin,
+                       saved.meta.get("friction", "?"))
+
+
+def _plot_vault_comparison(saved, paths, trial, out):
+    from handspring.viz.plots import plot_vault_comparison
+
+    labels = [f"{s.meta.get('friction', '?')} ({p.name})" for s, p in zip(saved, paths)]
+    measured = dict(trial.measured_histories, time=trial.time) if trial is not None else None
+    origins = {s.data_origin for s in saved} | ({trial.origin} if trial is not None else set())
+    note = "GENERATED demonstration data" if origins == {"generated"} else f"data origin: {', '.join(sorted(origins))}"
+    trials = sorted({str(s.meta.get("trial", "?")) for s in saved})
+    plot_vault_comparison(list(zip(labels, (s.columns for s in saved))), out, measured,
+                          f"Table contact, trial {', '.join(trials)}: {' vs '.join(labels)}\n({note})")
 
 
 def report_cmd(directory: Path = typer.Argument(..., help="a simulation, match or reproduce directory"),

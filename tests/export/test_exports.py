@@ -18,6 +18,8 @@ runner = CliRunner()
 def saved(tmp_path_factory):
     d = tmp_path_factory.mktemp("saved")
     assert runner.invoke(app, ["simulate", "vault", "--save", str(d / "v.npz")]).exit_code == 0
+    assert runner.invoke(app, ["simulate", "vault", "--friction", "pseudo-coulomb", "--save",
+                               str(d / "v-pc.npz")]).exit_code == 0
     assert runner.invoke(app, ["simulate", "landing", "--model", "2", "--save", str(d / "l.npz")]).exit_code == 0
     return d
 
@@ -78,6 +80,24 @@ def test_plot_command_writes_a_figure(saved, tmp_path, name, trial):
     assert res.exit_code == 0, res.output
     img = imread(out)
     assert img.shape[0] > 500 and img[..., :3].std() > 0.05
+
+
+def test_plot_compares_two_state_and_pseudo_coulomb(saved, tmp_path):
+    """Two vault results and the trial on one figure (the paper's Figures 6–7): two panels, the
+    two simulations in different colours, the caption says the data are generated; a landing
+    result among them is refused with the file named."""
+    from matplotlib.image import imread
+
+    out = tmp_path / "cmp.png"
+    res = runner.invoke(app, ["plot", str(saved / "v.npz"), str(saved / "v-pc.npz"), "--vs", "demo:vault-L1",
+                              "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    rgb = imread(out)[..., :3]
+    blue = (rgb[..., 2] > 0.6) & (rgb[..., 0] < 0.3)  # matplotlib C0 (two-state)
+    orange = (rgb[..., 0] > 0.9) & (rgb[..., 1] > 0.4) & (rgb[..., 1] < 0.6) & (rgb[..., 2] < 0.2)  # C1
+    assert blue.sum() > 200 and orange.sum() > 200
+    bad = runner.invoke(app, ["plot", str(saved / "v.npz"), str(saved / "l.npz"), "--out", str(tmp_path / "x.png")])
+    assert bad.exit_code != 0 and "v.npz" in bad.output and "only for the vault" in _text(bad.output)
 
 
 def _text(output: str) -> str:

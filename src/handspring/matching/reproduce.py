@@ -67,39 +67,19 @@ def _resume(sub: Path, resume: bool) -> bool:
 
 
 def _vault_figure(out: Path, results: dict) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from handspring.models.vault import simulate_vault
-    from handspring.models.vault_output import fingertip_tangential
+    from handspring.models.vault_output import history_columns
+    from handspring.viz.plots import plot_vault_comparison
 
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
-    trial = None
+    runs, trial = [], None
     for friction, (objective, x) in results.items():
         problem = objective.problems()[0]
         trial = problem.trial
         setup = problem.patched_setup(objective.space.as_dict(x))
-        r = simulate_vault(trial, setup.params, objective.options, setup=setup)
-        t = (r.histories.t - r.touchdown_time) * 1e3
-        axes[0].plot(t, np.degrees(r.histories.q[:, r.index.coord("table_angle")]), label=friction)
-        axes[1].plot(t, fingertip_tangential(r) * 1e3, label=friction)
-        touchdown = r.touchdown_time
-    if trial is not None:
-        tt = (np.asarray(trial.time) - touchdown) * 1e3
-        axes[0].plot(tt, np.degrees(trial.measured_histories["table_angle"]), "k.", ms=2, label="trial (generated)")
-        axes[1].plot(tt, trial.measured_histories["fingertip_tangential"] * 1e3, "k.", ms=2)
-    axes[0].set_ylabel("table angle (°)")
-    axes[1].set_ylabel("fingertip tangential displacement (mm)")
-    axes[1].set_xlabel("time from touchdown (ms)")
-    axes[0].legend(fontsize=8)
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"Evaluation on {VAULT_EVALUATION}: combined-match parameters\n(GENERATED demonstration data)",
-                 fontsize=10)
-    fig.savefig(out / "evaluation_L3.png", dpi=120)
-    plt.close(fig)
+        runs.append((friction, history_columns(simulate_vault(trial, setup.params, objective.options, setup=setup))))
+    measured = dict(trial.measured_histories, time=trial.time) if trial is not None else None
+    plot_vault_comparison(runs, out / "evaluation_L3.png", measured,
+                          f"Evaluation on {VAULT_EVALUATION}: combined-match parameters\n(GENERATED demonstration data)")
 
 
 def reproduce_landing(out, optimizer, generations, population, workers, scheduler, seed, resume, progress, console):

@@ -88,3 +88,37 @@ def plot_vault_columns(cols: dict, contacts, path, measured=None, trial="?", ori
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_vault_comparison(runs, path, measured=None, title="") -> Path:
+    """The vault paper's Figures 6–7: table angle and fingertip tangential
+    displacement of several simulations (e.g. two-state and pseudo-Coulomb
+    friction) over the recorded ones.
+
+    ``runs``: [(label, columns)] with the saved-result columns ``time_s`` (s),
+    ``table_angle_deg`` and ``fingertip_tangential_displacement_m``;
+    ``measured``: trial histories (rad, m) with ``time``, drawn as dots.
+    Time in ms of the trial's clock.
+    """
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
+    for label, cols in runs:
+        t = cols["time_s"] * 1e3
+        axes[0].plot(t, cols["table_angle_deg"], lw=1.3, label=label)
+        axes[1].plot(t, cols["fingertip_tangential_displacement_m"] * 1e3, lw=1.3, label=label)
+    if measured is not None:
+        mt = measured["time"] * 1e3
+        if "table_angle" in measured:
+            axes[0].plot(mt, np.degrees(measured["table_angle"]), "k.", ms=2, label="trial")
+        if "fingertip_tangential" in measured:
+            axes[1].plot(mt, measured["fingertip_tangential"] * 1e3, "k.", ms=2)
+    axes[0].set_ylabel("table angle (°)")
+    axes[1].set_ylabel("fingertip tangential\ndisplacement (mm)")
+    axes[1].set_xlabel("time (ms)")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(title, fontsize=10)
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
