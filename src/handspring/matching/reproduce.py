@@ -20,8 +20,6 @@ import json
 import time
 from pathlib import Path
 
-import numpy as np
-
 from handspring.matching.journal import atomic_write_text
 
 GENERATED = ("All trials are GENERATED demonstration data (handspring.trials.demo_vault / demo_landing), "

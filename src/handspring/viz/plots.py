@@ -37,6 +37,15 @@ def phases_from_codes(t, codes) -> list:
     return phases
 
 
+def _plot_measured(axes, measured, style, **kw):
+    """The trial's table angle (rad → °) and fingertip displacement (m → mm) on the top two panels."""
+    mt = measured["time"] * 1e3
+    if "table_angle" in measured:
+        axes[0].plot(mt, np.degrees(measured["table_angle"]), style, label="trial", **kw)
+    if "fingertip_tangential" in measured:
+        axes[1].plot(mt, measured["fingertip_tangential"] * 1e3, style, **kw)
+
+
 def plot_vault_contact(result, path: str | Path, measured=None) -> Path:
     """Write the contact-phase figure of a :class:`VaultResult` to ``path``.
 
@@ -58,11 +67,7 @@ def plot_vault_columns(cols: dict, contacts, path, measured=None, trial="?", ori
     axes[1].plot(t, cols["fingertip_tangential_displacement_m"] * 1e3, color="k")
     axes[1].set_ylabel("fingertip tangential\ndisplacement (mm)")
     if measured is not None:
-        mt = measured["time"] * 1e3
-        if "table_angle" in measured:
-            axes[0].plot(mt, np.degrees(measured["table_angle"]), "k--", lw=0.8, label="trial")
-        if "fingertip_tangential" in measured:
-            axes[1].plot(mt, measured["fingertip_tangential"] * 1e3, "k--", lw=0.8)
+        _plot_measured(axes, measured, "k--", lw=0.8)
         axes[0].legend(loc="best", fontsize=8)
     fn = np.zeros_like(t)
     ft = np.zeros_like(t)
@@ -106,11 +111,7 @@ def plot_vault_comparison(runs, path, measured=None, title="") -> Path:
         axes[0].plot(t, cols["table_angle_deg"], lw=1.3, label=label)
         axes[1].plot(t, cols["fingertip_tangential_displacement_m"] * 1e3, lw=1.3, label=label)
     if measured is not None:
-        mt = measured["time"] * 1e3
-        if "table_angle" in measured:
-            axes[0].plot(mt, np.degrees(measured["table_angle"]), "k.", ms=2, label="trial")
-        if "fingertip_tangential" in measured:
-            axes[1].plot(mt, measured["fingertip_tangential"] * 1e3, "k.", ms=2)
+        _plot_measured(axes, measured, "k.", ms=2)
     axes[0].set_ylabel("table angle (°)")
     axes[1].set_ylabel("fingertip tangential\ndisplacement (mm)")
     axes[1].set_xlabel("time (ms)")
