@@ -46,8 +46,9 @@ from handspring.engine.data import (
     FR_AX,
     FR_AY,
     FR_OMEGA,
-    FR_X,
-    FR_Y,
+    FR_TWIST_VX,
+    FR_TWIST_VY,
+    FR_TWIST_W,
     FRI_HOLD,
 )
 from handspring.engine.jit import kernel
@@ -69,8 +70,7 @@ STATUS_SINGULAR = 2  # an articulated inertia with sᵀ I s <= 0: a massless sub
 @kernel(inline=True)
 def unit_twist(data, k, col):
     """(ω, v_x, v_y) of frame k's coordinate at unit rate, about the world origin."""
-    w = data.frame_jac[k, 2, col]
-    return w, data.frame_jac[k, 0, col] + w * data.frame[k, FR_Y], data.frame_jac[k, 1, col] - w * data.frame[k, FR_X]
+    return data.frame[k, FR_TWIST_W], data.frame[k, FR_TWIST_VX], data.frame[k, FR_TWIST_VY]
 
 
 @kernel(inline=True)

@@ -20,7 +20,8 @@ from handspring.engine.model import Model
 GEN_ROWS = 12
 # columns of Data.frame
 (FR_ANGLE, FR_COS, FR_SIN, FR_X, FR_Y, FR_OMEGA, FR_VX, FR_VY, FR_ALPHA, FR_AX, FR_AY,
- FR_FX, FR_FY, FR_MZ) = range(14)
+ FR_FX, FR_FY, FR_MZ, FR_TWIST_W, FR_TWIST_VX, FR_TWIST_VY) = range(17)
+FR_COLUMNS = 17
 # columns of Data.contact
 CT_GAP, CT_VN, CT_VT, CT_FN, CT_FT, CT_X, CT_Y, CT_TX, CT_TY, CT_S = range(10)
 # columns of Data.friction
@@ -48,12 +49,15 @@ class Data(NamedTuple):
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
     crba: np.ndarray  # (nf, 7) scratch of the composite-rigid-body mass matrix (CR_* columns)
     aba: np.ndarray  # (nf, 17) scratch of the articulated-body solve (AB_* columns)
-    frame: np.ndarray  # (nf, 14) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
+    frame: np.ndarray  # (nf, 17) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
     #                    origin velocity x, y (m/s), α and origin acceleration x, y from the
-    #                    accelerations without a column plus velocity products, and the
+    #                    accelerations without a column plus velocity products, the
     #                    external point forces on the frame: force x, y (N), moment about its
-    #                    origin (N·m)
+    #                    origin (N·m), and the unit twist of the frame's own coordinate about
+    #                    the world origin (ω; velocity x, y of the body point at the origin),
+    #                    set where the coordinate has a column
     frame_jac: np.ndarray  # (nf, 3, nf) rows vx, vy, ω of each frame origin; columns per colmap
+    #                        (filled by kinematics.frame_jacobians, not in the right-hand side)
     mats: np.ndarray  # (2, nf, nf): [0] mass matrix over the columns (mass_matrix_and_forcing), [1] scratch
     contact: np.ndarray  # (nc, 10) gap d (m, <0 penetration), v_n, v_t (m/s, relative to the
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
@@ -69,7 +73,7 @@ class Data(NamedTuple):
 def make_data(model: Model) -> Data:
     """Allocate zeroed buffers sized for ``model``."""
     nf, nc, nr = model.n_frame, model.n_contact, model.n_friction
-    frame = np.zeros((nf, 14))
+    frame = np.zeros((nf, FR_COLUMNS))
     frame[:, FR_COS] = 1.0
     return Data(
         gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),

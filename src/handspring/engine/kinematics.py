@@ -30,6 +30,9 @@ from handspring.engine.data import (
     FR_MZ,
     FR_OMEGA,
     FR_SIN,
+    FR_TWIST_VX,
+    FR_TWIST_VY,
+    FR_TWIST_W,
     FR_VX,
     FR_VY,
     FR_X,
@@ -112,16 +115,15 @@ def evaluate_drivers(model, data, t):
 
 @kernel
 def frame_kinematics(model, data, ncol):
-    """World pose, velocity, known-acceleration part and Jacobian of every frame.
+    """World pose, velocity and known-acceleration part of every frame, and the
+    unit twist of every coordinate with a column (``FR_TWIST_*``).
 
-    Jacobian columns follow ``data.colmap``; accelerations of coordinates
-    without a column (prescribed ones during integration) are folded into
-    α/a together with the velocity-product terms. Only the columns of a
-    frame's ancestors (``model.frame_ancestors``) are written: readers of
-    ``data.frame_jac`` must visit those columns only.
+    Columns follow ``data.colmap``; accelerations of coordinates without a
+    column (prescribed ones during integration) are folded into α/a together
+    with the velocity-product terms. Generalised forces and Jacobians follow
+    from the twists (:func:`apply_point_force`, :func:`frame_jacobians`).
     """
     fr = data.frame
-    jac = data.frame_jac
     for k in range(model.n_frame):
         p = model.frame_i[k, FRAME_PARENT]
         if p < 0:
@@ -183,19 +185,37 @@ def frame_kinematics(model, data, ncol):
         # a = a_p + α_p perp(d) - ω_p² d + 2 ω_p q̇ perp(u) + q̈ u
         fr[k, FR_AX] = ax_p - al_p * dy - om_p * om_p * dx - 2.0 * om_p * qd * uy + qdd_known * ux
         fr[k, FR_AY] = ay_p + al_p * dx - om_p * om_p * dy + 2.0 * om_p * qd * ux + qdd_known * uy
-        # J = J_p with the translation rows shifted by perp(d) × the angular row, over the
-        # ancestors' columns only: every other column of frame k is zero and is never read
-        for a in range(model.frame_depth[k] - 1):
-            j = data.colmap[model.frame_ancestors[k, a]]
+        if 0 <= col < ncol:  # unit twist about the world origin: (1, y, -x) revolute, (0, u) prismatic
+            if prismatic:
+                fr[k, FR_TWIST_W] = 0.0
+                fr[k, FR_TWIST_VX] = ux
+                fr[k, FR_TWIST_VY] = uy
+            else:
+                fr[k, FR_TWIST_W] = 1.0
+                fr[k, FR_TWIST_VX] = py + dy
+                fr[k, FR_TWIST_VY] = -(px + dx)
+
+
+@kernel
+def frame_jacobians(model, data, ncol):
+    """``data.frame_jac``: the Jacobian of every frame origin's velocity (rows
+    vx, vy) and angular velocity (row ω) over the columns, after
+    :func:`frame_kinematics`. Column j of frame k is the unit twist s_j of an
+    ancestor's coordinate taken at the origin: (v_j - ω_j·perp(p_k), ω_j).
+    Only the ancestors' columns are written: readers must visit those only."""
+    fr = data.frame
+    jac = data.frame_jac
+    for k in range(model.n_frame):
+        x = fr[k, FR_X]
+        y = fr[k, FR_Y]
+        for a in range(model.frame_depth[k]):
+            anc = model.frame_ancestors[k, a]
+            j = data.colmap[anc]
             if 0 <= j < ncol:
-                jw = jac[p, 2, j]
-                jac[k, 0, j] = jac[p, 0, j] - dy * jw
-                jac[k, 1, j] = jac[p, 1, j] + dx * jw
-                jac[k, 2, j] = jw
-        if 0 <= col < ncol:
-            jac[k, 0, col] = ux
-            jac[k, 1, col] = uy
-            jac[k, 2, col] = 0.0 if prismatic else 1.0
+                w = fr[anc, FR_TWIST_W]
+                jac[k, 0, j] = fr[anc, FR_TWIST_VX] - w * y
+                jac[k, 1, j] = fr[anc, FR_TWIST_VY] + w * x
+                jac[k, 2, j] = w
 
 
 @kernel(inline=True)
@@ -224,14 +244,16 @@ def apply_point_force(model, data, frame, rx, ry, fx, fy, ncol, qfrc):
     if frame < 0:
         return
     moment = rx * fy - ry * fx
-    data.frame[frame, FR_FX] += fx
-    data.frame[frame, FR_FY] += fy
-    data.frame[frame, FR_MZ] += moment
-    jac = data.frame_jac
+    fr = data.frame
+    fr[frame, FR_FX] += fx
+    fr[frame, FR_FY] += fy
+    fr[frame, FR_MZ] += moment
+    moment_o = (fr[frame, FR_X] + rx) * fy - (fr[frame, FR_Y] + ry) * fx  # about the world origin
     for a in range(model.frame_depth[frame]):
-        j = data.colmap[model.frame_ancestors[frame, a]]
+        anc = model.frame_ancestors[frame, a]
+        j = data.colmap[anc]
         if 0 <= j < ncol:
-            qfrc[j] += fx * jac[frame, 0, j] + fy * jac[frame, 1, j] + moment * jac[frame, 2, j]
+            qfrc[j] += fr[anc, FR_TWIST_W] * moment_o + fr[anc, FR_TWIST_VX] * fx + fr[anc, FR_TWIST_VY] * fy
 
 
 @kernel
@@ -244,6 +266,7 @@ def mass_matrix_and_bias(model, data, ncol):
     of k (or k itself), every other entry 0. h = Σ m J_cᵀ a_c,known + I J_ωᵀ α_known
     and Q_g = Σ m J_cᵀ g body by body over the ancestors' columns.
     """
+    frame_jacobians(model, data, ncol)
     gx = model.gravity[0]
     gy = model.gravity[1]
     mass = data.mats[0]
@@ -254,7 +277,6 @@ def mass_matrix_and_bias(model, data, ncol):
         qg[i] = 0.0
         for j in range(ncol):
             mass[i, j] = 0.0
-    jac = data.frame_jac
     fr = data.frame
     cr = data.crba
     nf = model.n_frame
@@ -277,10 +299,9 @@ def mass_matrix_and_bias(model, data, ncol):
                 cr[p, c] += cr[k, c]
         col = data.colmap[k]
         if 0 <= col < ncol:  # unit twist of k's coordinate about the world origin
-            w = jac[k, 2, col]
-            cr[k, CR_TWIST_W] = w
-            cr[k, CR_TWIST_VX] = jac[k, 0, col] + w * fr[k, FR_Y]
-            cr[k, CR_TWIST_VY] = jac[k, 1, col] - w * fr[k, FR_X]
+            cr[k, CR_TWIST_W] = fr[k, FR_TWIST_W]
+            cr[k, CR_TWIST_VX] = fr[k, FR_TWIST_VX]
+            cr[k, CR_TWIST_VY] = fr[k, FR_TWIST_VY]
     for k in range(nf):
         col = data.colmap[k]
         if not (0 <= col < ncol):
