@@ -127,7 +127,7 @@ def solve_accelerations(model, data, mode):
     return STATUS_OK
 
 
-@kernel
+@kernel(inline=True)
 def forward(model, data, t, y, mode):
     """All stages at (t, y, mode); returns a status code (0 = OK)."""
     load_state(model, data, y)
@@ -144,7 +144,7 @@ def forward(model, data, t, y, mode):
     return solve_accelerations(model, data, mode)
 
 
-@kernel
+@kernel(inline=True)
 def rhs(model, data, t, y, mode, dydt):
     """dy/dt into ``dydt``; returns the status of :func:`forward`."""
     status = forward(model, data, t, y, mode)
