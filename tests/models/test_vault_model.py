@@ -235,6 +235,20 @@ def test_joint_torques(name, friction):
 # --------------------------------------------------------------------------- flight
 
 
+def test_histories_without_loads_differ_only_in_the_loads():
+    """simulate_vault(loads=False) (what the match objective runs) gives the same take-off and
+    the same histories bit for bit, except the required joint torques and joint reactions, which
+    are NaN rather than silently zero."""
+    tr = trial("vault-L1")
+    params = default_parameters("two-state")
+    full, light = simulate_vault(tr, params), simulate_vault(tr, params, loads=False)
+    assert light.takeoff == full.takeoff and light.contact_time == full.contact_time
+    for field in ("q", "qd", "qdd", "gap", "s", "fn", "ft", "com", "angular_momentum", "frame_xy"):
+        np.testing.assert_array_equal(getattr(light.histories, field), getattr(full.histories, field))
+    assert np.isnan(light.histories.tau).all() and np.isnan(light.histories.reactions).all()
+    assert np.isfinite(full.histories.tau).all() and np.abs(full.histories.reactions).max() > 100.0
+
+
 @pytest.mark.parametrize("name", DEMOS)
 def test_angular_momentum_conserved_before_touchdown(name):
     """Before the first contact onset only gravity acts on the gymnast, which

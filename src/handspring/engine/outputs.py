@@ -38,7 +38,7 @@ from handspring.engine.loads import joint_reactions
 
 @kernel
 def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, gap, cs, vn, vt, fn, ft,
-                     fr_vt, fr_hold, com, ang_mom, reactions, frame_angle, actuator, frame_xy, contact_xy):
+                     fr_vt, fr_hold, com, ang_mom, reactions, frame_angle, actuator, frame_xy, contact_xy, loads):
     """Fill the output arrays (first axis: sample) for the first ``n_valid`` samples.
 
     ``frame_angle``: world angle of every frame (rad); ``frame_xy``: world
@@ -48,6 +48,9 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
     see :class:`handspring.engine.data.Data`).
     ``group``: frames whose CoM (m, m/s) and angular momentum about that CoM
     (kg·m²/s) are reported in ``com`` (x, y, vx, vy) and ``ang_mom``.
+    ``loads``: also the generalised forces every coordinate needs (``tau``,
+    inverse dynamics) and the joint reactions; without, those arrays are
+    left as they are (the caller fills them with NaN).
     Returns the first non-zero status, or 0.
     """
     nf = model.n_frame
@@ -81,6 +84,8 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
         com[s, 2] = vx
         com[s, 3] = vy
         ang_mom[s] = h
+        if not loads:
+            continue
         for k in range(nf):
             data.colmap[k] = k
         frame_kinematics(model, data, nf)

@@ -226,8 +226,12 @@ class Histories:
     mode: np.ndarray
 
 
-def evaluate(model: Model, t, y, mode, group_frames) -> Histories:
-    """Derived histories at samples (t, y, mode) for the bodies in ``group_frames``."""
+def evaluate(model: Model, t, y, mode, group_frames, loads: bool = True) -> Histories:
+    """Derived histories at samples (t, y, mode) for the bodies in ``group_frames``.
+
+    ``loads=False`` skips the inverse dynamics and the joint reactions (a
+    third of the cost; what a score needs does not use them): ``tau`` and
+    ``reactions`` are then NaN."""
     t = np.ascontiguousarray(t, float)
     y = np.ascontiguousarray(np.atleast_2d(y), float)
     mode = np.ascontiguousarray(np.atleast_2d(mode), np.int64)
@@ -243,7 +247,10 @@ def evaluate(model: Model, t, y, mode, group_frames) -> Histories:
                               out["qdd"], out["tau"], out["gap"], out["s"], out["vn"], out["vt"], out["fn"], out["ft"],
                               out["friction_vt"], out["friction_hold"], out["com"], out["angular_momentum"],
                               out["reactions"], out["frame_angle"], out["actuator"], out["frame_xy"],
-                              out["contact_xy"])
+                              out["contact_xy"], loads)
     if status != 0:
         raise SimulationError(float(t[0]) if n else 0.0, f"output evaluation failed with status {status}")
+    if not loads:
+        out["tau"][:] = np.nan
+        out["reactions"][:] = np.nan
     return Histories(t=t, mode=mode, **out)

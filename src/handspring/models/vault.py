@@ -274,8 +274,11 @@ class VaultResult:
 
 
 def simulate_vault(trial, params: VaultParameters, options: SimulationOptions | None = None,
-                   setup: VaultSetup | None = None) -> VaultResult:
-    """Simulate one table contact of ``trial`` with ``params``."""
+                   setup: VaultSetup | None = None, loads: bool = True) -> VaultResult:
+    """Simulate one table contact of ``trial`` with ``params``.
+
+    ``loads=False``: no joint reactions or required joint torques in the
+    histories (NaN); for scores, which do not use them."""
     setup = setup or setup_vault(trial, params)
     options = options or SimulationOptions()
     t0 = trial.initial.time
@@ -284,12 +287,12 @@ def simulate_vault(trial, params: VaultParameters, options: SimulationOptions | 
     if not traj.terminated:
         raise SimulationError(traj.t_final, f"trial {trial.name} ends at {t_end:.4f} s before take-off; "
                               "the trial's joint angles must cover the whole contact")
-    return _result(setup, traj, evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames))
+    return _result(setup, traj, evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames, loads))
 
 
 def _result(setup, traj, hist) -> VaultResult:
     model, index = setup.model, setup.index
-    final = evaluate(model, [traj.t_final], [traj.y_final], [traj.mode_final], setup.gymnast_frames)
+    final = evaluate(model, [traj.t_final], [traj.y_final], [traj.mode_final], setup.gymnast_frames, loads=False)
     trunk = index.frames["upper_trunk"]
     data = make_data(model)
     kinematics_at(model, data, traj.t_final, traj.y_final)
