@@ -112,7 +112,7 @@ def outcome(setup, traj) -> dict:
             "takeoff_time_s": traj.t_final, "terminated": bool(traj.terminated)}
 
 
-@njit(cache=False)
+@njit(cache=False, _nrt=False)  # as the kernels: without the runtime's reference counting (engine/jit.py)
 def rhs_loop(model, data, t, y, mode, dydt, n):
     acc = 0.0
     for i in range(n):
