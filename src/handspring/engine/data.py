@@ -58,7 +58,7 @@ class Data(NamedTuple):
     #                    set where the coordinate has a column
     frame_jac: np.ndarray  # (nf, 3, nf) rows vx, vy, ω of each frame origin; columns per colmap
     #                        (filled by kinematics.frame_jacobians, not in the right-hand side)
-    mats: np.ndarray  # (2, nf, nf): [0] mass matrix over the columns (mass_matrix_and_forcing), [1] scratch
+    mats: np.ndarray  # (1, nf, nf): [0] mass matrix over the columns (forward.mass_matrix_and_forcing)
     contact: np.ndarray  # (nc, 10) gap d (m, <0 penetration), v_n, v_t (m/s, relative to the
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
     #                      tangential position s = (P - O)·t along the surface (m)
@@ -78,7 +78,7 @@ def make_data(model: Model) -> Data:
     return Data(
         gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
         aba=np.zeros((nf, AB_COLUMNS)), frame=frame,
-        frame_jac=np.zeros((nf, 3, nf)), mats=np.zeros((2, nf, nf)),
+        frame_jac=np.zeros((nf, 3, nf)), mats=np.zeros((1, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )
