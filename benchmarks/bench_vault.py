@@ -21,9 +21,16 @@ compiled loop (100 000 calls) and through a Python call.
 and compares the steps with the linear stability limit of DP5 along the
 eigenvalues of the finite-difference Jacobian at the 1 ms output samples.
 
+``--params-two-state`` / ``--params-pseudo-coulomb`` time matched parameter
+sets instead of the defaults (a like-for-like comparison of the two friction
+models: with the default pseudo-Coulomb parameters the hands leave the table
+after 20 ms), e.g. the combined-match ``best.toml`` files that
+``handspring reproduce vault --out DIR`` writes.
+
 Usage::
 
-    python benchmarks/bench_vault.py [--repeat 20] [--json results.json] [--step-stats]
+    python benchmarks/bench_vault.py [--repeat 20] [--json results.json] [--step-stats] [--trial demo:vault-L3]
+        [--params-two-state DIR/two-state/L1+L2/best.toml] [--params-pseudo-coulomb DIR/pseudo-coulomb/L1+L2/best.toml]
 """
 
 from __future__ import annotations
@@ -53,7 +60,7 @@ from handspring.integrate.scipy_backend import run_scipy
 from handspring.integrate.simulate import SimulationOptions, evaluate, run
 from handspring.integrate.tableau import DP5_A, DP5_B
 from handspring.models.vault import setup_vault
-from handspring.models.vault_parameters import default_parameters
+from handspring.models.vault_parameters import default_parameters, load_parameters
 from handspring.trials.vault_trial import load_vault_trial, resolve_trial
 
 TRIAL = "demo:vault-L1"
@@ -272,7 +279,7 @@ def tolerance_sweep(setup, t0, t_end) -> dict:
 # --------------------------------------------------------------------------- main
 
 
-def print_table(rows, rhs_info, machine, options, step_stats=None):
+def print_table(rows, rhs_info, machine, options, step_stats=None, label=TRIAL):
     header = ["backend", "ms/sim (median)", "min ms", "IQR ms", "ratio", "n_steps", "n_rej", "n_rhs",
               "us/RHS", "contact time (s)", "take-off vy (m/s)"]
     cells = []
@@ -280,7 +287,7 @@ def print_table(rows, rhs_info, machine, options, step_stats=None):
         cells.append([r["backend"], f"{r['median_ms']:.3f}", f"{r['min_ms']:.3f}", f"{r['iqr_ms']:.3f}",
                       f"{r['ratio']:.2f}", str(r["n_steps"]), str(r["n_rejected"]), str(r["n_rhs"]),
                       f"{r['us_per_rhs']:.2f}", f"{r['contact_time_s']:.6f}", f"{r['takeoff_vy']:.5f}"])
-    title = (f"{TRIAL}, rtol={options.rtol:g}, atol={options.atol:g}; {machine['cpu']} ({machine['nproc']} CPUs), "
+    title = (f"{label}, rtol={options.rtol:g}, atol={options.atol:g}; {machine['cpu']} ({machine['nproc']} CPUs), "
              f"median of {rows[0]['n']}")
     try:
         from rich.console import Console
@@ -312,14 +319,24 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=20, help="timed runs per backend (default 20)")
     ap.add_argument("--json", type=Path, default=None, help="write all figures to this JSON file")
     ap.add_argument("--step-stats", action="store_true", help="step-size history and stability analysis")
+    ap.add_argument("--trial", default=TRIAL, help=f"trial to simulate (default {TRIAL})")
+    ap.add_argument("--params-two-state", type=Path, default=None,
+                    help="two-state parameter file (e.g. a match's best.toml) instead of the defaults")
+    ap.add_argument("--params-pseudo-coulomb", type=Path, default=None,
+                    help="pseudo-Coulomb parameter file instead of the defaults")
     args = ap.parse_args(argv)
     if args.repeat < 1:
         ap.error("--repeat must be at least 1")
 
     options = SimulationOptions()
-    trial = load_vault_trial(resolve_trial(TRIAL))
+    trial = load_vault_trial(resolve_trial(args.trial))
     t0, t_end = trial.initial.time, float(trial.time[-1])
-    setups = {fr: setup_vault(trial, default_parameters(fr)) for fr in ("two-state", "pseudo-coulomb")}
+    files = {"two-state": args.params_two_state, "pseudo-coulomb": args.params_pseudo_coulomb}
+    params = {fr: load_parameters(f) if f else default_parameters(fr) for fr, f in files.items()}
+    for fr, p in params.items():
+        if p.friction != fr:
+            ap.error(f"{files[fr]} holds {p.friction} parameters, not {fr}")
+    setups = {fr: setup_vault(trial, params[fr]) for fr in files}
     two = setups["two-state"]
 
     def compiled(setup):
@@ -355,9 +372,12 @@ def main(argv=None) -> int:
     step_stats = step_statistics(two, t0, t_end, options) if args.step_stats else None
 
     machine = machine_info()
-    print_table(rows, rhs_info, machine, options, step_stats)
+    label = args.trial + ("" if not any(files.values()) else " (parameters: " + ", ".join(
+        f"{fr} {f or 'defaults'}" for fr, f in files.items()) + ")")
+    print_table(rows, rhs_info, machine, options, step_stats, label)
     if args.json:
-        doc = {"trial": TRIAL, "options": {"rtol": options.rtol, "atol": options.atol}, "machine": machine,
+        doc = {"trial": args.trial, "parameters": {fr: str(f) if f else "defaults" for fr, f in files.items()},
+               "options": {"rtol": options.rtol, "atol": options.atol}, "machine": machine,
                "results": rows, "rhs": rhs_info, "step_stats": step_stats}
         args.json.write_text(json.dumps(doc, indent=2))
         print(f"wrote {args.json}")

@@ -36,3 +36,23 @@ def test_landing_benchmark_runs_and_is_accurate(tmp_path):
     for c in cases:
         assert c["compiled_ms"] > 0 and c["scipy_DOP853_ms"] > 0 and c["scipy_RK45_ms"] > 0
         assert c["peak_error_vs_rtol1e-10"] < 1e-3
+
+
+def test_benchmark_times_given_parameter_files(tmp_path):
+    """``--params-pseudo-coulomb FILE`` times that parameter set (recorded in the JSON), and a
+    file of the other friction model is refused before anything runs, naming the file."""
+    from handspring.models.vault_parameters import default_parameters, save_parameters
+
+    script = str(ROOT / "benchmarks" / "bench_vault.py")
+    pc = default_parameters("pseudo-coulomb")
+    stiffer = save_parameters(pc.model_copy(update={"contact": pc.contact.model_copy(
+        update={"stiffness": 2.0 * pc.contact.stiffness})}), tmp_path / "pc.toml")
+    out = tmp_path / "bench.json"
+    subprocess.run([sys.executable, script, "--repeat", "1", "--params-pseudo-coulomb", str(stiffer), "--json",
+                    str(out)], check=True, capture_output=True, text=True, timeout=600)
+    data = json.loads(out.read_text())
+    assert data["parameters"] == {"two-state": "defaults", "pseudo-coulomb": str(stiffer)}
+    wrong = save_parameters(default_parameters("two-state"), tmp_path / "ts.toml")
+    res = subprocess.run([sys.executable, script, "--params-pseudo-coulomb", str(wrong)], capture_output=True,
+                         text=True, timeout=600)
+    assert res.returncode == 2 and "ts.toml holds two-state parameters, not pseudo-coulomb" in res.stderr
