@@ -43,16 +43,13 @@ from handspring.engine.data import (
     AB_UX,
     AB_UY,
     FR_ALPHA,
-    FR_AX,
-    FR_AY,
-    FR_OMEGA,
     FR_TWIST_VX,
     FR_TWIST_VY,
     FR_TWIST_W,
     FRI_HOLD,
 )
 from handspring.engine.jit import kernel
-from handspring.engine.kinematics import point_world
+from handspring.engine.kinematics import point_acceleration, point_world
 from handspring.engine.model import (
     FRAME_COM_X,
     FRAME_COM_Y,
@@ -68,7 +65,7 @@ STATUS_SINGULAR = 2  # an articulated inertia with sᵀ I s <= 0: a massless sub
 
 
 @kernel(inline=True)
-def unit_twist(data, k, col):
+def unit_twist(data, k):
     """(ω, v_x, v_y) of frame k's coordinate at unit rate, about the world origin."""
     return data.frame[k, FR_TWIST_W], data.frame[k, FR_TWIST_VX], data.frame[k, FR_TWIST_VY]
 
@@ -91,12 +88,10 @@ def _body_inertia(model, data, k, with_bias):
     ab[k, AB_I11] = m
     ab[k, AB_I22] = m
     if with_bias:
-        fr = data.frame
-        om = fr[k, FR_OMEGA]
-        al = fr[k, FR_ALPHA]
-        fx = m * (fr[k, FR_AX] - al * ry - om * om * rx - model.gravity[0])
-        fy = m * (fr[k, FR_AY] + al * rx - om * om * ry - model.gravity[1])
-        ab[k, AB_PZ] = ic * al + cx * fy - cy * fx
+        acx, acy = point_acceleration(data, k, rx, ry)
+        fx = m * (acx - model.gravity[0])
+        fy = m * (acy - model.gravity[1])
+        ab[k, AB_PZ] = ic * data.frame[k, FR_ALPHA] + cx * fy - cy * fx
         ab[k, AB_PX] = fx
         ab[k, AB_PY] = fy
 
@@ -165,7 +160,7 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
     for k in range(nf - 1, -1, -1):
         col = data.colmap[k]
         if col >= 0 and locking_element(model, mode, col) < 0:
-            w, vx, vy = unit_twist(data, k, col)
+            w, vx, vy = unit_twist(data, k)
             if not _project(ab, k, w, vx, vy, tau[col]):
                 return STATUS_SINGULAR
         p = model.frame_i[k, FRAME_PARENT]
@@ -178,7 +173,7 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
         ay = ab[p, AB_AY] if p >= 0 else 0.0
         col = data.colmap[k]
         if col >= 0:
-            w, vx, vy = unit_twist(data, k, col)
+            w, vx, vy = unit_twist(data, k)
             r = locking_element(model, mode, col)
             if r < 0:
                 a = (ab[k, AB_TAU] - (ab[k, AB_UW] * aw + ab[k, AB_UX] * ax + ab[k, AB_UY] * ay)) / ab[k, AB_D]

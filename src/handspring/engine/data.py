@@ -27,9 +27,9 @@ CT_GAP, CT_VN, CT_VT, CT_FN, CT_FT, CT_X, CT_Y, CT_TX, CT_TY, CT_S = range(10)
 # columns of Data.friction
 FRI_VT, FRI_FN_SUM, FRI_HOLD = range(3)
 # columns of Data.crba: composite inertia about the world origin (mass, first moment x, y,
-# moment of inertia) and the unit twist of the frame's coordinate (ω, origin velocity x, y)
-CR_MASS, CR_HX, CR_HY, CR_INERTIA, CR_TWIST_W, CR_TWIST_VX, CR_TWIST_VY = range(7)
-CR_COLUMNS = 7
+# moment of inertia)
+CR_MASS, CR_HX, CR_HY, CR_INERTIA = range(4)
+CR_COLUMNS = 4
 # columns of Data.aba: articulated inertia about the world origin (symmetric 3×3 over
 # (ω, v_x, v_y): entries 00, 01, 02, 11, 12, 22), articulated bias wrench (moment about the
 # origin, force x, y), U = I·s, D = sᵀU, u = τ - sᵀp, and the acceleration from the free q̈
@@ -47,7 +47,7 @@ class Data(NamedTuple):
     #                  total force (applied + gravity - bias), solve scratch, actuator forces,
     #                  applied force (springs, contacts, friction, actuators)
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
-    crba: np.ndarray  # (nf, 7) scratch of the composite-rigid-body mass matrix (CR_* columns)
+    crba: np.ndarray  # (nf, 4) scratch of the composite-rigid-body mass matrix (CR_* columns)
     aba: np.ndarray  # (nf, 17) scratch of the articulated-body solve (AB_* columns)
     frame: np.ndarray  # (nf, 17) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
     #                    origin velocity x, y (m/s), α and origin acceleration x, y from the
@@ -56,8 +56,6 @@ class Data(NamedTuple):
     #                    origin (N·m), and the unit twist of the frame's own coordinate about
     #                    the world origin (ω; velocity x, y of the body point at the origin),
     #                    set where the coordinate has a column
-    frame_jac: np.ndarray  # (nf, 3, nf) rows vx, vy, ω of each frame origin; columns per colmap
-    #                        (filled by kinematics.frame_jacobians, not in the right-hand side)
     mats: np.ndarray  # (1, nf, nf): [0] mass matrix over the columns (forward.mass_matrix_and_forcing)
     contact: np.ndarray  # (nc, 10) gap d (m, <0 penetration), v_n, v_t (m/s, relative to the
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
@@ -78,7 +76,7 @@ def make_data(model: Model) -> Data:
     return Data(
         gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
         aba=np.zeros((nf, AB_COLUMNS)), frame=frame,
-        frame_jac=np.zeros((nf, 3, nf)), mats=np.zeros((1, nf, nf)),
+        mats=np.zeros((1, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )

@@ -1,10 +1,13 @@
-"""Drivers, frame kinematics and Jacobians (the *position* and *velocity* stages).
+"""Drivers and frame kinematics (the *position* and *velocity* stages).
 
 Planar identities used throughout: perp(v) = (-v_y, v_x) is v rotated by +90°,
 so the velocity of a point at world offset r from a frame origin is
 v_origin + ω·perp(r) and its acceleration a_origin + α·perp(r) - ω²·r.
 Angular Jacobians are constant (0/1) in the plane, so angular accelerations
-have no velocity-product terms.
+have no velocity-product terms. Generalised forces come from the unit twists
+of the coordinates (``FR_TWIST_*``): a wrench (n_O, f) about the world origin
+does work s_jᵀ(n_O, f) per unit rate of coordinate j, so no frame Jacobian is
+ever formed.
 """
 
 from __future__ import annotations
@@ -17,9 +20,6 @@ from handspring.engine.data import (
     CR_HY,
     CR_INERTIA,
     CR_MASS,
-    CR_TWIST_VX,
-    CR_TWIST_VY,
-    CR_TWIST_W,
     FR_ALPHA,
     FR_ANGLE,
     FR_AX,
@@ -120,8 +120,8 @@ def frame_kinematics(model, data, ncol):
 
     Columns follow ``data.colmap``; accelerations of coordinates without a
     column (prescribed ones during integration) are folded into α/a together
-    with the velocity-product terms. Generalised forces and Jacobians follow
-    from the twists (:func:`apply_point_force`, :func:`frame_jacobians`).
+    with the velocity-product terms. Generalised forces follow from the
+    twists (:func:`apply_point_force`, :func:`mass_matrix_and_bias`).
     """
     fr = data.frame
     for k in range(model.n_frame):
@@ -196,28 +196,6 @@ def frame_kinematics(model, data, ncol):
                 fr[k, FR_TWIST_VY] = -(px + dx)
 
 
-@kernel
-def frame_jacobians(model, data, ncol):
-    """``data.frame_jac``: the Jacobian of every frame origin's velocity (rows
-    vx, vy) and angular velocity (row ω) over the columns, after
-    :func:`frame_kinematics`. Column j of frame k is the unit twist s_j of an
-    ancestor's coordinate taken at the origin: (v_j - ω_j·perp(p_k), ω_j).
-    Only the ancestors' columns are written: readers must visit those only."""
-    fr = data.frame
-    jac = data.frame_jac
-    for k in range(model.n_frame):
-        x = fr[k, FR_X]
-        y = fr[k, FR_Y]
-        for a in range(model.frame_depth[k]):
-            anc = model.frame_ancestors[k, a]
-            j = data.colmap[anc]
-            if 0 <= j < ncol:
-                w = fr[anc, FR_TWIST_W]
-                jac[k, 0, j] = fr[anc, FR_TWIST_VX] - w * y
-                jac[k, 1, j] = fr[anc, FR_TWIST_VY] + w * x
-                jac[k, 2, j] = w
-
-
 @kernel(inline=True)
 def point_world(data, frame, sx, sy):
     """World position (x, y) and world offset (rx, ry) from the frame origin of
@@ -234,6 +212,17 @@ def point_velocity(data, frame, rx, ry):
     """World velocity of the point at world offset (rx, ry) from the frame origin."""
     om = data.frame[frame, FR_OMEGA]
     return data.frame[frame, FR_VX] - om * ry, data.frame[frame, FR_VY] + om * rx
+
+
+@kernel(inline=True)
+def point_acceleration(data, frame, rx, ry):
+    """World acceleration of the point at world offset (rx, ry) from the frame
+    origin, from the frame's known accelerations (those without a column,
+    plus velocity products)."""
+    fr = data.frame
+    om = fr[frame, FR_OMEGA]
+    al = fr[frame, FR_ALPHA]
+    return fr[frame, FR_AX] - al * ry - om * om * rx, fr[frame, FR_AY] + al * rx - om * om * ry
 
 
 @kernel(inline=True)
@@ -258,15 +247,15 @@ def apply_point_force(model, data, frame, rx, ry, fx, fy, ncol, qfrc):
 
 @kernel
 def mass_matrix_and_bias(model, data, ncol):
-    """Generalised mass matrix, bias and gravity force over the Jacobian columns.
+    """Generalised mass matrix, bias and gravity force over the columns.
 
     M by the composite-rigid-body algorithm in world coordinates about the
     origin: with I_k the spatial inertia of the subtree rooted at frame k and
     s_j the unit twist of coordinate j, M_jk = s_jᵀ I_k s_k for j an ancestor
-    of k (or k itself), every other entry 0. h = Σ m J_cᵀ a_c,known + I J_ωᵀ α_known
-    and Q_g = Σ m J_cᵀ g body by body over the ancestors' columns.
+    of k (or k itself), every other entry 0. h and Q_g project, body by body
+    over the ancestors' twists, the wrench of the body's inertial force at the
+    known acceleration and of its weight.
     """
-    frame_jacobians(model, data, ncol)
     gx = model.gravity[0]
     gy = model.gravity[1]
     mass = data.mats[0]
@@ -292,23 +281,18 @@ def mass_matrix_and_bias(model, data, ncol):
             cr[k, CR_HX] += m * cx
             cr[k, CR_HY] += m * cy
             cr[k, CR_INERTIA] += inertia + m * (cx * cx + cy * cy)
-            _body_bias(model, data, k, m, inertia, rx, ry, ncol, gx, gy, bias, qg)
+            _body_bias(model, data, k, m, inertia, cx, cy, rx, ry, ncol, gx, gy, bias, qg)
         p = model.frame_i[k, FRAME_PARENT]
         if p >= 0:
-            for c in range(CR_TWIST_W):
+            for c in range(CR_COLUMNS):
                 cr[p, c] += cr[k, c]
-        col = data.colmap[k]
-        if 0 <= col < ncol:  # unit twist of k's coordinate about the world origin
-            cr[k, CR_TWIST_W] = fr[k, FR_TWIST_W]
-            cr[k, CR_TWIST_VX] = fr[k, FR_TWIST_VX]
-            cr[k, CR_TWIST_VY] = fr[k, FR_TWIST_VY]
     for k in range(nf):
         col = data.colmap[k]
         if not (0 <= col < ncol):
             continue
-        w = cr[k, CR_TWIST_W]
-        vx = cr[k, CR_TWIST_VX]
-        vy = cr[k, CR_TWIST_VY]
+        w = fr[k, FR_TWIST_W]
+        vx = fr[k, FR_TWIST_VX]
+        vy = fr[k, FR_TWIST_VY]
         mk = cr[k, CR_MASS]
         hx = cr[k, CR_HX]
         hy = cr[k, CR_HY]
@@ -320,28 +304,33 @@ def mass_matrix_and_bias(model, data, ncol):
             j = model.frame_ancestors[k, a]
             cj = data.colmap[j]
             if 0 <= cj < ncol:
-                v = cr[j, CR_TWIST_W] * fz + cr[j, CR_TWIST_VX] * fx + cr[j, CR_TWIST_VY] * fy
+                v = fr[j, FR_TWIST_W] * fz + fr[j, FR_TWIST_VX] * fx + fr[j, FR_TWIST_VY] * fy
                 mass[col, cj] = v
                 mass[cj, col] = v
 
 
 @kernel(inline=True)
-def _body_bias(model, data, k, m, inertia, rx, ry, ncol, gx, gy, bias, qg):
-    """Add body k's bias and gravity terms over its ancestors' columns."""
-    jac = data.frame_jac
+def _body_bias(model, data, k, m, inertia, cx, cy, rx, ry, ncol, gx, gy, bias, qg):
+    """Add body k's bias and gravity terms over its ancestors' columns: the
+    twists applied to the wrenches about the origin of m·a_c,known (with
+    I·α_known) and of m·g, both acting at the CoM (cx, cy)."""
     fr = data.frame
-    om = fr[k, FR_OMEGA]
-    al = fr[k, FR_ALPHA]
-    acx = fr[k, FR_AX] - al * ry - om * om * rx
-    acy = fr[k, FR_AY] + al * rx - om * om * ry
+    acx, acy = point_acceleration(data, k, rx, ry)
+    fx = m * acx
+    fy = m * acy
+    mz = inertia * fr[k, FR_ALPHA] + cx * fy - cy * fx
+    wx = m * gx
+    wy = m * gy
+    wz = cx * wy - cy * wx
     for a in range(model.frame_depth[k]):
-        i = data.colmap[model.frame_ancestors[k, a]]
+        anc = model.frame_ancestors[k, a]
+        i = data.colmap[anc]
         if 0 <= i < ncol:
-            jw = jac[k, 2, i]
-            a0 = jac[k, 0, i] - ry * jw
-            a1 = jac[k, 1, i] + rx * jw
-            bias[i] += m * (a0 * acx + a1 * acy) + inertia * jw * al
-            qg[i] += m * (a0 * gx + a1 * gy)
+            w = fr[anc, FR_TWIST_W]
+            vx = fr[anc, FR_TWIST_VX]
+            vy = fr[anc, FR_TWIST_VY]
+            bias[i] += w * mz + vx * fx + vy * fy
+            qg[i] += w * wz + vx * wx + vy * wy
 
 
 @kernel

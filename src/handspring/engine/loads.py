@@ -15,17 +15,14 @@ from __future__ import annotations
 
 from handspring.engine.data import (
     FR_ALPHA,
-    FR_AX,
-    FR_AY,
     FR_FX,
     FR_FY,
     FR_MZ,
-    FR_OMEGA,
     FR_X,
     FR_Y,
 )
 from handspring.engine.jit import kernel
-from handspring.engine.kinematics import frame_kinematics, point_world
+from handspring.engine.kinematics import frame_kinematics, point_acceleration, point_world
 from handspring.engine.model import (
     FRAME_COM_X,
     FRAME_COM_Y,
@@ -55,15 +52,12 @@ def joint_reactions(model, data, out):
         mz = -fr[k, FR_MZ]
         if m != 0.0 or model.frame_f[k, FRAME_INERTIA] != 0.0:
             _, _, rx, ry = point_world(data, k, model.frame_f[k, FRAME_COM_X], model.frame_f[k, FRAME_COM_Y])
-            om = fr[k, FR_OMEGA]
-            al = fr[k, FR_ALPHA]
-            ax = fr[k, FR_AX] - al * ry - om * om * rx
-            ay = fr[k, FR_AY] + al * rx - om * om * ry
+            ax, ay = point_acceleration(data, k, rx, ry)
             ix = m * (ax - gx)
             iy = m * (ay - gy)
             fx += ix
             fy += iy
-            mz += model.frame_f[k, FRAME_INERTIA] * al + rx * iy - ry * ix
+            mz += model.frame_f[k, FRAME_INERTIA] * fr[k, FR_ALPHA] + rx * iy - ry * ix
         out[k, 0] = fx
         out[k, 1] = fy
         out[k, 2] = mz
