@@ -8,6 +8,7 @@ import typer
 from rich.table import Table
 
 from handspring.cli_common import console, fail, refuse_overwrite
+from handspring.data_origin import origin_label
 from handspring.errors import InputError
 
 trials_app = typer.Typer(help="Inspect and regenerate trials.", no_args_is_help=True)
@@ -162,7 +163,7 @@ def _plot_vault_comparison(saved, paths, trial, out):
     labels = [f"{s.meta.get('friction', '?')} ({p.name})" for s, p in zip(saved, paths)]
     measured = dict(trial.measured_histories, time=trial.time) if trial is not None else None
     origins = {s.data_origin for s in saved} | ({trial.origin} if trial is not None else set())
-    note = "GENERATED demonstration data" if origins == {"generated"} else f"data origin: {', '.join(sorted(origins))}"
+    note = ", ".join(origin_label(o) for o in sorted(origins))
     trials = sorted({str(s.meta.get("trial", "?")) for s in saved})
     plot_vault_comparison(list(zip(labels, (s.columns for s in saved))), out, measured,
                           f"Table contact, trial {', '.join(trials)}: {' vs '.join(labels)}\n({note})")

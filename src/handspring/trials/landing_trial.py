@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from handspring.data_origin import origin_label
 from handspring.errors import InputError, raise_collected
 from handspring.tomlfiles import read_toml
 
@@ -66,8 +67,7 @@ class LandingTrial:
     @property
     def origin_label(self) -> str:
         """Figure-title label: 'trial NAME: GENERATED demonstration data' or 'trial NAME: recorded data'."""
-        return f"trial {self.name}: " + ("GENERATED demonstration data" if self.origin == "generated"
-                                         else "recorded data")
+        return f"trial {self.name}: {origin_label(self.origin)}"
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, LandingTrial):

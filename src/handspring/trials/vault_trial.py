@@ -28,6 +28,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
 
+from handspring.data_origin import origin_label
 from handspring.errors import InputError, InputErrors, raise_collected
 from handspring.trials.splines import QUINTIC_MIN_SAMPLES, fit_quintic
 
@@ -245,8 +246,7 @@ class VaultTrial(_Frozen):
     @property
     def origin_label(self) -> str:
         """Figure-title label: 'trial NAME: GENERATED demonstration data' or 'trial NAME: recorded data'."""
-        return f"trial {self.name}: " + ("GENERATED demonstration data" if self.origin == "generated"
-                                         else "recorded data")
+        return f"trial {self.name}: {origin_label(self.origin)}"
 
     def joint_splines(self, noise_sd: float | dict | None = None) -> dict:
         """Quintic splines of the joint angles: ``{joint: (breaks, coefs)}``, rad vs s.

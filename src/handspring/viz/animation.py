@@ -25,11 +25,11 @@ import numpy as np  # noqa: E402
 from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
+from handspring.data_origin import origin_label  # noqa: E402
 from handspring.errors import InputError  # noqa: E402
 
 FORCE_SCALE = 1e-4  # m per N
 SIMULATED, RECORDED = "k", "0.62"  # line colours
-GENERATED_LABEL = "GENERATED demonstration data"
 ANIMATION_SUFFIXES, SEQUENCE_SUFFIXES = (".gif", ".mp4"), (".png", ".pdf", ".svg")
 
 
@@ -44,11 +44,6 @@ class Recorded:
     columns: dict
     segments: list
     label: str
-
-
-def origin_label(origin: str) -> str:
-    """'GENERATED demonstration data' for generated data, else the origin as given."""
-    return GENERATED_LABEL if origin == "generated" else origin
 
 
 def _simulation_label(meta: dict) -> str:

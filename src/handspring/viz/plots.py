@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from handspring.data_origin import origin_label  # noqa: E402
+
 PHASE_COLOURS = {"slide": "#fde2b4", "stick": "#b9d7ea", "flight": "#ffffff"}
 
 
@@ -86,8 +88,7 @@ def plot_vault_columns(cols: dict, contacts, path, measured=None, trial="?", ori
     for ax in axes:
         _shade(ax, phases)
         ax.grid(alpha=0.3)
-    label = "GENERATED demonstration data" if origin == "generated" else f"{origin} data"
-    fig.suptitle(f"Table contact, trial {trial} ({label}); {friction} friction\n"
+    fig.suptitle(f"Table contact, trial {trial} ({origin_label(origin)}); {friction} friction\n"
                  "shaded: slide (orange), stick (blue)", fontsize=10)
     path = Path(path)
     fig.savefig(path, dpi=120)
