@@ -102,6 +102,23 @@ def _pair(sim, rec, name: str):
     return s, r
 
 
+def _scalar_pair(sim, rec, name: str):
+    """(sim, rec) as floats if both are real scalars and rec is measured, else None;
+    the same checks and messages as :func:`_pair` and the callers' (a score
+    computes a dozen of these per simulation, and the array path costs more
+    than the arithmetic)."""
+    if not (isinstance(sim, (float, int)) and isinstance(rec, (float, int))):
+        return None
+    s, r = float(sim), float(rec)
+    if not math.isfinite(s):
+        raise InputError(None, _field(name, "sim"), "simulated values must be finite (NaN or inf found)")
+    if math.isinf(r):
+        raise InputError(None, _field(name, "rec"), "recorded values must be finite or NaN (inf found)")
+    if math.isnan(r):
+        raise InputError(None, _field(name, "rec"), "no measured value (all NaN or empty)")
+    return s, r
+
+
 def _measured(sim, rec, name: str):
     """The samples where rec was measured (not NaN), flattened; at least one."""
     s, r = _pair(sim, rec, name)
@@ -195,6 +212,12 @@ def percent_difference(sim, rec, *, name: str = ""):
     P4 (take-off horizontal and vertical mass-centre velocity), S4 (maximum
     fingertip tangential displacement) and S5 (contact time).
     """
+    scalars = _scalar_pair(sim, rec, name)
+    if scalars is not None:
+        s, r = scalars
+        if r == 0.0:
+            raise InputError(None, _field(name, "rec"), "recorded value is zero: the percentage is undefined")
+        return 100.0 * abs(s - r) / abs(r)
     s, r = _pair(sim, rec, name)
     measured = ~np.isnan(r)
     if not np.any(measured):
@@ -225,6 +248,9 @@ def angle_difference_deg(sim, rec, *, name: str = ""):
     in radians, output in degrees; scalars give a float, arrays an array
     (NaN where rec is NaN). Vault P1 (upper-trunk orientation at take-off).
     """
+    scalars = _scalar_pair(sim, rec, name)
+    if scalars is not None:
+        return math.degrees(abs(float(_wrap_rad(scalars[0] - scalars[1]))))
     s, r = _pair(sim, rec, name)
     measured = ~np.isnan(r)
     if not np.any(measured):

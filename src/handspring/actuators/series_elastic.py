@@ -117,40 +117,62 @@ def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak,
         else:
             hi = omega_peak
             lo = max(omega_floor, omega_peak - (ratio - f_peak) / slope)
-    f_lo, _ = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
-    if f_lo <= ratio:
-        return lo  # at the floor: the CE cannot hold the SEC torque even lengthening fast
-    return _newton_bisect(ratio, lo, hi, guess, p, omega_peak, f_peak, slope)
+    w = guess if lo <= guess <= hi else 0.5 * (lo + hi)  # also replaces a NaN left by a failed trial step
+    f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
+    return _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope)
+
+
+NEWTON_STEP_TOL = 1e-5  # per (1 + |ω|): after a Newton step this small the error is of order its square
+BISECTION_STEP_TOL = 1e-12  # per (1 + |ω|)
 
 
 @kernel
-def _newton_bisect(ratio, lo, hi, guess, p, omega_peak, f_peak, slope):
-    """Root of F̃(ω) = ratio in [lo, hi] (F̃(lo) > ratio >= F̃(hi)), Numerical Recipes'
-    ``rtsafe``: a Newton step when it stays inside the bracket and at least halves
-    the step before last, else bisection. F̃ has kinks (ω = 0, where the slope
-    jumps by k, and ω_peak) on which plain Newton can cycle."""
-    w = guess if lo <= guess <= hi else 0.5 * (lo + hi)  # also replaces a NaN left by a failed trial step
+def _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope):
+    """Root of F̃(ω) = ratio in [lo, hi] from ω = w, where (F̃, dF̃/dω) = (f, df),
+    or lo if F̃(lo) <= ratio (the CE at its lengthening floor).
+
+    Numerical Recipes' ``rtsafe``: a Newton step when it stays inside the
+    bracket and at least halves the step before last, else bisection. F̃ has
+    kinks (ω = 0, where the slope jumps by k, and ω_peak) on which plain
+    Newton can cycle. A Newton step below 1e-5·(1 + |ω|) that crosses no kink
+    ends the search: F̃ is smooth there, so the error left is of order
+    (curvature / slope)·step², below 1e-9·(1 + |ω|) for the published rows.
+
+    F̃(hi) <= ratio always (hi is ω_max or ω_peak); F̃(lo) is evaluated only
+    when the iteration heads below lo: F̃ decreases strictly, so a root found
+    inside the bracket proves F̃(lo) > ratio, and a floor case always
+    drives the iterates down to lo."""
+    floor_checked = False
     step_old = hi - lo
     step = step_old
-    f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
     g = f - ratio
     for _ in range(200):
         if g == 0.0:
             return w
         if g > 0.0:
             lo = w
+            floor_checked = True  # F̃(lo) > ratio now holds
         else:
             hi = w
         outside = ((w - hi) * df - g) * ((w - lo) * df - g) > 0.0
-        if df >= 0.0 or outside or abs(2.0 * g) > abs(step_old * df):
-            step_old = step
+        bisect = df >= 0.0 or outside or abs(2.0 * g) > abs(step_old * df)
+        if bisect and not floor_checked:
+            f_lo, _ = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
+            if f_lo <= ratio:
+                return lo
+            floor_checked = True
+        step_old = step
+        if bisect:
             step = 0.5 * (hi - lo)
             w = lo + step
         else:
-            step_old = step
             step = g / df
-            w = w - step
-        if abs(step) <= 1e-12 * (1.0 + abs(w)):
+            w_next = w - step
+            if abs(step) <= NEWTON_STEP_TOL * (1.0 + abs(w_next)) and (w_next > 0.0) == (w > 0.0) \
+                    and (w_next > omega_peak) == (w > omega_peak):
+                return w_next
+            w = w_next
+        if abs(step) <= BISECTION_STEP_TOL * (1.0 + abs(w)):
             return w
         f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
         g = f - ratio

@@ -53,7 +53,6 @@ from handspring.engine.kinematics import point_acceleration, point_world
 from handspring.engine.model import (
     FRAME_COM_X,
     FRAME_COM_Y,
-    FRAME_FREE_INDEX,
     FRAME_INERTIA,
     FRAME_MASS,
     FRAME_PARENT,
@@ -134,13 +133,14 @@ def _add_to_parent(ab, k, p):
 
 
 @kernel(inline=True)
-def locking_element(model, mode, col):
-    """Friction element whose stiction locks free column ``col``, or -1."""
+def mark_locked(model, data, mode):
+    """``data.lock[k]``: the friction element of ``mode`` whose stiction locks
+    frame k's coordinate, or -1 (one pass over the elements, not one per frame)."""
+    for k in range(model.n_frame):
+        data.lock[k] = -1
     for r in range(model.n_friction):
         if mode[model.n_contact + r] == FRICTION_STATE_STICK:
-            if model.frame_i[model.friction_i[r, FRICTION_LOCK_COORD], FRAME_FREE_INDEX] == col:
-                return r
-    return -1
+            data.lock[model.friction_i[r, FRICTION_LOCK_COORD]] = r
 
 
 @kernel
@@ -155,11 +155,12 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
     """
     ab = data.aba
     nf = model.n_frame
+    mark_locked(model, data, mode)
     for k in range(nf):
         _body_inertia(model, data, k, with_bias)
     for k in range(nf - 1, -1, -1):
         col = data.colmap[k]
-        if col >= 0 and locking_element(model, mode, col) < 0:
+        if col >= 0 and data.lock[k] < 0:
             w, vx, vy = unit_twist(data, k)
             if not _project(ab, k, w, vx, vy, tau[col]):
                 return STATUS_SINGULAR
@@ -174,7 +175,7 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
         col = data.colmap[k]
         if col >= 0:
             w, vx, vy = unit_twist(data, k)
-            r = locking_element(model, mode, col)
+            r = data.lock[k]
             if r < 0:
                 a = (ab[k, AB_TAU] - (ab[k, AB_UW] * aw + ab[k, AB_UX] * ax + ab[k, AB_UY] * ay)) / ab[k, AB_D]
                 qdd[col] = a

@@ -47,6 +47,7 @@ class Data(NamedTuple):
     #                  total force (applied + gravity - bias), solve scratch, actuator forces,
     #                  applied force (springs, contacts, friction, actuators)
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
+    lock: np.ndarray  # (nf,) int, friction element whose stiction locks the frame's coordinate, or -1
     crba: np.ndarray  # (nf, 4) scratch of the composite-rigid-body mass matrix (CR_* columns)
     aba: np.ndarray  # (nf, 17) scratch of the articulated-body solve (AB_* columns)
     frame: np.ndarray  # (nf, 17) world angle (rad), cos, sin, origin x, y (m), ω (rad/s),
@@ -74,7 +75,8 @@ def make_data(model: Model) -> Data:
     frame = np.zeros((nf, FR_COLUMNS))
     frame[:, FR_COS] = 1.0
     return Data(
-        gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
+        gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64),
+        lock=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
         aba=np.zeros((nf, AB_COLUMNS)), frame=frame,
         mats=np.zeros((1, nf, nf)),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),

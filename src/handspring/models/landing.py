@@ -21,6 +21,7 @@ turned back to "positive in the direction of travel", as the paper plots it.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -333,7 +334,13 @@ class LandingResult:
     index: object = field(default=None, repr=False)
     data_origin: str = "simulated (model only; no recorded data)"
     comparison: dict | None = None  # score against a trial (models.landing_score), when one was given
-    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of models.stick_figure
+    model: object = field(default=None, repr=False)  # the compiled model (for the stick figure)
+
+    @functools.cached_property
+    def stick(self) -> tuple:
+        """(columns, segments) of the stick figure (:mod:`handspring.models.stick_figure`), built
+        on first use: a score never needs it."""
+        return stick_columns(self.model, self.index, self.histories, SKELETON)
 
     def summary(self) -> dict:
         """JSON-ready peaks (``handspring simulate landing --json``)."""
@@ -407,5 +414,5 @@ def landing_result(setup: LandingSetup, traj, hist: Histories) -> LandingResult:
         model_number=setup.model_number, vault=setup.vault, t=traj.t, vgrf=vgrf, hgrf=d * hgrf, angles=angles,
         jrf=jrf, bending_moment=bending, joint_torque={j: hist.actuator[:, i, ACTD_TORQUE] for i, j in enumerate(index.actuators)},
         n_steps=traj.n_steps, n_rhs=traj.n_rhs, wall_time_s=traj.wall_time_s, switches=switches, histories=hist,
-        index=index, stick=stick_columns(setup.model, index, hist, SKELETON),
+        index=index, model=setup.model,
     )

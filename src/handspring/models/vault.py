@@ -8,6 +8,7 @@ hand's planar motion, the knuckle, the shoulder spring and the table are free.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -261,7 +262,13 @@ class VaultResult:
     wall_time_s: float
     histories: Histories
     index: object = field(repr=False)
-    stick: tuple = field(default=((), ()), repr=False)  # (columns, segments) of models.stick_figure
+    model: object = field(default=None, repr=False)  # the compiled model (for the stick figure)
+
+    @functools.cached_property
+    def stick(self) -> tuple:
+        """(columns, segments) of the stick figure (:mod:`handspring.models.stick_figure`), built
+        on first use: a score never needs it."""
+        return stick_columns(self.model, self.index, self.histories, GYMNAST_BODIES)
 
     def summary(self) -> dict:
         """The JSON-ready summary (``handspring simulate vault --json``)."""
@@ -313,7 +320,7 @@ def _result(setup, traj, hist) -> VaultResult:
         touchdown_time=touchdown, takeoff=takeoff, contact_time=traj.t_final - touchdown,
         phases=friction_phases(traj, switches), switches=switches, n_steps=traj.n_steps, n_rhs=traj.n_rhs,
         wall_time_s=traj.wall_time_s, histories=hist, index=index,
-        stick=stick_columns(model, index, hist, GYMNAST_BODIES),
+        model=model,
     )
 
 
