@@ -253,3 +253,23 @@ def test_subprocess_second_run(capsys):
     with capsys.disabled():
         sys.stdout.write(f"\n[handspring simulate vault --json, subprocess] wall time {wall:.2f} s "
                          f"(simulation {out['wall_time_s'] * 1e3:.1f} ms)\n")
+
+
+@pytest.mark.parametrize("width", [80, 200])
+def test_score_table_never_cuts_numbers(tmp_path, width, monkeypatch):
+    """`evaluate vault` prints every component in full however wide the console: the Table 3
+    layout where it fits (200 columns, as for output redirected to a file), else transposed
+    (80 columns); each printed value equals the --json one to the 0.1 shown."""
+    from handspring.cli_common import console
+    from handspring.models.vault_parameters import default_parameters, save_parameters
+
+    params = save_parameters(default_parameters("two-state"), tmp_path / "p.toml")
+    args = ["evaluate", "vault", "--params", str(params), "--trial", "demo:vault-L1"]
+    expected = json.loads(runner.invoke(app, [*args, "--json"]).output)["trials"]["demo:vault-L1"]
+    monkeypatch.setattr(console, "width", width)
+    res = runner.invoke(app, args)
+    assert res.exit_code == 0, res.output
+    assert "…" not in res.output
+    assert ("transposed" in res.output) == (width < 110)
+    for key in ("P1", "P4", "S2", "S3", "overall"):
+        assert f"{expected[key]:.1f}" in res.output, key

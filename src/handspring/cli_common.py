@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import typer
@@ -10,8 +11,15 @@ from rich.markup import escape
 
 from handspring.errors import InputError
 
-console = Console()
-err_console = Console(stderr=True)
+REDIRECTED_WIDTH = 200  # columns when output goes to a file or pipe (rich would assume 80 and cut numbers)
+
+
+def _console(stream, stderr: bool = False) -> Console:
+    return Console(stderr=stderr, width=None if stream.isatty() else REDIRECTED_WIDTH)
+
+
+console = _console(sys.stdout)
+err_console = _console(sys.stderr, stderr=True)
 
 
 def fail(exc: Exception, code: int = 2):

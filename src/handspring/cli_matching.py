@@ -118,18 +118,32 @@ def match_vault_cmd(
                   f"{result.wall_time_s:.1f} s; wrote {out}/best.toml; trials: {_origin_note(origins)}")
 
 
+WIDE_TABLE_COLUMNS = 110  # narrower consoles get the components as rows, one column per trial
+
+
 def _print_components(rows) -> None:
     from handspring.models.vault_score import COMPONENTS
 
-    t = Table(title="score components (paper Table 3 layout; P1 in °, the rest in %)")
-    t.add_column("trial")
-    for k in (*COMPONENTS, "P", "S", "overall"):
-        t.add_column(k, justify="right")
-    for name, c in rows:
-        if "error" in c:
-            t.add_row(name, *(["-"] * 12))
-            continue
-        t.add_row(name, *(f"{c[k]:.1f}" for k in (*COMPONENTS, "P", "S", "overall")))
+    keys = (*COMPONENTS, "P", "S", "overall")
+    title = "score components (paper Table 3 layout; P1 in °, the rest in %)"
+
+    def cell(c, k):
+        return "-" if "error" in c else f"{c[k]:.1f}"
+
+    if console.width < WIDE_TABLE_COLUMNS:  # transposed, so no number is cut or wrapped
+        t = Table(title=title.replace("paper Table 3 layout", "paper Table 3, transposed"))
+        t.add_column("component")
+        for name, _ in rows:
+            t.add_column(name, justify="right")
+        for k in keys:
+            t.add_row(k, *(cell(c, k) for _, c in rows))
+    else:
+        t = Table(title=title)
+        t.add_column("trial")
+        for k in keys:
+            t.add_column(k, justify="right")
+        for name, c in rows:
+            t.add_row(name, *(cell(c, k) for k in keys))
     console.print(t)
 
 
@@ -238,7 +252,7 @@ def match_landing_cmd(
 def _print_landing_rows(rows) -> None:
     t = Table(title="landing score (paper Table 1 layout, %; trunk in °)")
     for col in ("model / trial", "VGRF", "HGRF", "joint angles", "trunk", "overall"):
-        t.add_column(col, justify="left" if col.startswith("model") else "right")
+        t.add_column(col, justify="left" if col.startswith("model") else "right", overflow="fold")
     for name, c in rows:
         if "error" in c:
             t.add_row(name, "-", "-", "-", "-", f"{c['score']:.0f} (failed)")
