@@ -25,8 +25,9 @@ def _origin_note(origins) -> str:
 # --------------------------------------------------------------------------- vault
 
 
-def vault_objective(trials, friction, params_file, bounds, only):
-    from handspring.matching.vault_objective import VaultObjective, vault_space
+def vault_objective(trials, friction, params_file, bounds, only, rtol=None):
+    from handspring.integrate.simulate import SimulationOptions
+    from handspring.matching.vault_objective import MATCH_RTOL, VaultObjective, vault_space
     from handspring.models.vault_parameters import default_parameters, load_parameters
     from handspring.trials.vault_trial import load_vault_trial, resolve_trial
 
@@ -42,7 +43,11 @@ def vault_objective(trials, friction, params_file, bounds, only):
     for t, trial in zip(trials, loaded):
         if trial.measured is None or not trial.measured_histories:
             raise InputError(t, "measured", "the trial has no measured outcome to match against")
-    return VaultObjective(tuple(trials), friction, space, base), [t.origin for t in loaded]
+    rtol = MATCH_RTOL if rtol is None else rtol
+    if not 0.0 < rtol <= 1e-2:
+        raise InputError("<command line>", "--rtol", f"must lie in (0, 1e-2], got {rtol}")
+    options = SimulationOptions(rtol=rtol, atol=rtol / 100)
+    return VaultObjective(tuple(trials), friction, space, base, options), [t.origin for t in loaded]
 
 
 def _write_vault_best(objective):
@@ -55,11 +60,11 @@ def _write_vault_best(objective):
 
 
 def run_vault_match(trials, friction, optimizer, generations, population, workers, scheduler, seed, out, resume,
-                    params_file=None, bounds=None, only=None, progress=True):
+                    params_file=None, bounds=None, only=None, progress=True, rtol=None):
     from handspring.matching.evaluators import make_evaluator
     from handspring.matching.run import run_match
 
-    objective, origins = vault_objective(trials, friction, params_file, bounds, only)
+    objective, origins = vault_objective(trials, friction, params_file, bounds, only, rtol)
     if not resume:
         for trial, c in zip(trials, objective.components(objective.space.start)):
             if "error" in c:
@@ -67,7 +72,8 @@ def run_vault_match(trials, friction, optimizer, generations, population, worker
                                  f"parameters, so it cannot be matched: {c['error']}")
     evaluator = make_evaluator(objective, workers, scheduler)
     try:
-        identity = {"model": "vault", "friction": friction, "trials": list(trials), "params_file": str(params_file)}
+        identity = {"model": "vault", "friction": friction, "trials": list(trials), "params_file": str(params_file),
+                    "rtol": objective.options.rtol}
         result = run_match(objective, objective.space, optimizer, evaluator, out, seed=seed, generations=generations,
                            population=population, resume=resume, progress=progress,
                            write_best=_write_vault_best(objective), identity=identity,
@@ -93,6 +99,8 @@ def match_vault_cmd(
     bounds: Path | None = typer.Option(None, help="TOML [bounds] table narrowing or widening the defaults"),
     only: str | None = typer.Option(None, help="comma-separated subset of parameters to match"),
     progress: bool = typer.Option(True, help="show the progress bar"),
+    rtol: float = typer.Option(1e-4, help="integration tolerance of every simulation (atol = rtol/100); "
+                               "the default moves no score by more than 2e-3 percentage points (docs/matching.md)"),
 ):
     """Match the vault model's parameters to one or more trials (paper eq. 6)."""
     try:
@@ -100,7 +108,8 @@ def match_vault_cmd(
 
         check_optimizer(optimizer)
         objective, result, origins = run_vault_match(trial, friction, optimizer, generations, population, workers,
-                                                     scheduler, seed, out, resume, params, bounds, only, progress)
+                                                     scheduler, seed, out, resume, params, bounds, only, progress,
+                                                     rtol)
         components = objective.components(result.x)
     except InputError as exc:
         fail(exc, 2)

@@ -95,9 +95,9 @@ def _pair(sim, rec, name: str):
     if s.shape != r.shape:
         raise InputError(None, _field(name, "sim"),
                          f"shape {s.shape} differs from the recorded shape {r.shape}")
-    if not np.all(np.isfinite(s)):
+    if not np.isfinite(s).all():
         raise InputError(None, _field(name, "sim"), "simulated values must be finite (NaN or inf found)")
-    if np.any(np.isinf(r)):
+    if np.isinf(r).any():
         raise InputError(None, _field(name, "rec"), "recorded values must be finite or NaN (inf found)")
     return s, r
 
@@ -123,7 +123,7 @@ def _measured(sim, rec, name: str):
     """The samples where rec was measured (not NaN), flattened; at least one."""
     s, r = _pair(sim, rec, name)
     keep = ~np.isnan(r)
-    if not np.any(keep):
+    if not keep.any():
         raise InputError(None, _field(name, "rec"),
                          f"no measured sample (all {r.size} recorded values are NaN)"
                          if r.size else "no measured sample (empty)")
@@ -136,7 +136,8 @@ def _wrap_rad(d):
 
 
 def _rms(x) -> float:
-    return float(np.sqrt(np.mean(np.square(x))))
+    x = np.asarray(x)
+    return math.sqrt(float((x * x).mean()))
 
 
 def _scale_percent(diff, scale: float, what: str, name: str) -> float:
@@ -158,7 +159,7 @@ def rms_difference_percent_of_max(sim, rec, *, name: str = "") -> float:
     ``name`` prefixes the field in error messages.
     """
     s, r = _measured(sim, rec, name)
-    return _scale_percent(s - r, float(np.max(np.abs(r))), "maximum |value|", name)
+    return _scale_percent(s - r, float(np.abs(r).max()), "maximum |value|", name)
 
 
 def rms_difference_percent_of_peak(sim, rec, *, name: str = "") -> float:
@@ -172,7 +173,7 @@ def rms_difference_percent_of_peak(sim, rec, *, name: str = "") -> float:
     :func:`rms_difference_percent_of_max`; the name follows the landing paper.
     """
     s, r = _measured(sim, rec, name)
-    return _scale_percent(s - r, float(np.max(np.abs(r))), "peak |value|", name)
+    return _scale_percent(s - r, float(np.abs(r).max()), "peak |value|", name)
 
 
 def rms_difference_percent_of_range(sim, rec, *, name: str = "") -> float:
@@ -184,7 +185,7 @@ def rms_difference_percent_of_range(sim, rec, *, name: str = "") -> float:
     knee, hip, shoulder; the score takes their mean).
     """
     s, r = _measured(sim, rec, name)
-    return _scale_percent(s - r, float(np.max(r) - np.min(r)), "range (max - min)", name)
+    return _scale_percent(s - r, float(r.max() - r.min()), "range (max - min)", name)
 
 
 def rms_difference_deg(sim_rad, rec_rad, *, name: str = "") -> float:
@@ -220,9 +221,9 @@ def percent_difference(sim, rec, *, name: str = ""):
         return 100.0 * abs(s - r) / abs(r)
     s, r = _pair(sim, rec, name)
     measured = ~np.isnan(r)
-    if not np.any(measured):
+    if not measured.any():
         raise InputError(None, _field(name, "rec"), "no measured value (all NaN or empty)")
-    if np.any(r[measured] == 0.0):
+    if (r[measured] == 0.0).any():
         raise InputError(None, _field(name, "rec"), "recorded value is zero: the percentage is undefined")
     out = np.full(r.shape, np.nan)
     out[measured] = 100.0 * np.abs(s[measured] - r[measured]) / np.abs(r[measured])
@@ -237,7 +238,7 @@ def mean_percent_difference(sim, rec, *, name: str = "") -> float:
     (m) of the fingertip, knuckle and palm base, three values each.
     """
     s, r = _measured(sim, rec, name)
-    return float(np.mean(percent_difference(s, r, name=name)))
+    return float(percent_difference(s, r, name=name).mean())
 
 
 def angle_difference_deg(sim, rec, *, name: str = ""):
@@ -253,7 +254,7 @@ def angle_difference_deg(sim, rec, *, name: str = ""):
         return math.degrees(abs(float(_wrap_rad(scalars[0] - scalars[1]))))
     s, r = _pair(sim, rec, name)
     measured = ~np.isnan(r)
-    if not np.any(measured):
+    if not measured.any():
         raise InputError(None, _field(name, "rec"), "no measured value (all NaN or empty)")
     out = np.full(r.shape, np.nan)
     out[measured] = np.degrees(np.abs(_wrap_rad(s[measured] - r[measured])))

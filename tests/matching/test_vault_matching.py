@@ -17,6 +17,7 @@ import pytest
 from typer.testing import CliRunner
 
 from handspring.cli import app
+from handspring.integrate.simulate import SimulationOptions
 from handspring.matching.evaluators import SerialEvaluator
 from handspring.matching.run import run_match
 from handspring.matching.vault_objective import FAILED_SCORE, VaultObjective, vault_space, with_values
@@ -75,7 +76,11 @@ def test_recovers_known_parameters_from_noise_free_data(self_generated_trial, tm
     path, truth = self_generated_trial
     space = vault_space("two-state").subset(list(truth))
     objective = VaultObjective((str(path),), "two-state", space)
-    assert objective(np.array(list(truth.values()))) == pytest.approx(0.0, abs=1e-6)  # the truth scores 0
+    x_true = np.array(list(truth.values()))
+    exact = VaultObjective((str(path),), "two-state", space, options=SimulationOptions())  # the trial's tolerances
+    assert exact(x_true) == pytest.approx(0.0, abs=1e-6)  # the truth scores 0
+    assert objective(x_true) == pytest.approx(0.0, abs=1e-4)  # at the match tolerance (rtol 1e-4): the
+    #                                                            documented bound of its effect, 5.4e-5 points
     r = run_match(objective, space, "cmaes", SerialEvaluator(objective), tmp_path, seed=1, generations=60,
                   population=8, progress=False)
     np.testing.assert_allclose(r.x, list(truth.values()), rtol=0.02)
@@ -124,6 +129,8 @@ def test_cli_match_evaluate_and_kill_then_resume(tmp_path):
     (["--trial", "demo:landing-FR"], "unknown demo trial"),
     (["--scheduler", "tcp://127.0.0.1:9"], "no Dask scheduler answers"),
     (["--optimizer", "cmaes", "--only", "shoulder.stiffness"], "at least 2 parameters"),
+    (["--rtol", "0"], "--rtol"),
+    (["--rtol", "0.5"], "--rtol"),
 ])
 def test_bad_input_stops_before_work(tmp_path, args, message):
     base = ["match", "vault", "--trial", "demo:vault-L1", "--generations", "2", "--population", "4", "--no-progress",

@@ -9,7 +9,7 @@ derived histories at the output samples in a second compiled pass.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -224,6 +224,10 @@ class Histories:
     actuator: np.ndarray  # (n, n_actuator, 5) net torque (N·m), extensor and flexor torques (N·m, one
     #                       generator), contractile velocities (°/s); see engine.data.Data.actuator
     mode: np.ndarray
+
+    def rows(self, index: slice) -> Histories:
+        """The histories at the samples ``index`` selects (views, not copies)."""
+        return Histories(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
 
 def evaluate(model: Model, t, y, mode, group_frames, loads: bool = True) -> Histories:

@@ -45,6 +45,17 @@ VAULT_PARAMETERS = {
 }
 _FIXED_BOUNDS = {"two_state.mu_k": (0.3, 1.2), "two_state.mu_s": (0.3, 1.2), "pseudo_coulomb.mu": (0.3, 1.2),
                  "pseudo_coulomb.b": (500.0, 10000.0), "pseudo_coulomb.v_lim": (0.05, 2.0)}
+MATCH_RTOL = 1e-4
+MATCH_OPTIONS = SimulationOptions(rtol=MATCH_RTOL, atol=MATCH_RTOL / 100)
+"""Integration tolerances of the matching objective (**choice**; ``--rtol`` of ``match vault``).
+
+Looser than a single simulation's default (rtol 1e-6) because the score does not see the
+difference. Measured on demo:vault-L1 + L2, the start set and 40 random sets within the
+default bounds: the mean score at rtol 1e-4 differs from one at rtol 1e-8 by at most
+5.4e-5 (two-state) and 1.6e-3 (pseudo-Coulomb) percentage points, with the same failures and
+the same best set; a two-state contact takes 438 steps instead of 607 (the step is mostly held
+by the knuckle's stability limit, docs/performance.md). At rtol 1e-3 a pseudo-Coulomb score
+moved by 6.8 points, so the objective stays at 1e-4."""
 MODEL_TABLES = ("contact_f", "spring_f", "friction_f", "point_spring_f", "actuator_f", "frame_f")
 
 
@@ -136,7 +147,7 @@ class VaultObjective:
     friction: str
     space: ParameterSpace
     base: VaultParameters | None = None
-    options: SimulationOptions = field(default_factory=SimulationOptions)
+    options: SimulationOptions = MATCH_OPTIONS
 
     def __post_init__(self):
         self.base = self.base or default_parameters(self.friction)

@@ -294,12 +294,14 @@ def simulate_vault(trial, params: VaultParameters, options: SimulationOptions | 
     if not traj.terminated:
         raise SimulationError(traj.t_final, f"trial {trial.name} ends at {t_end:.4f} s before take-off; "
                               "the trial's joint angles must cover the whole contact")
-    return _result(setup, traj, evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames, loads))
+    samples = evaluate(setup.model, np.append(traj.t, traj.t_final), np.vstack([traj.y, traj.y_final]),
+                       np.vstack([traj.mode, traj.mode_final]), setup.gymnast_frames, loads)  # + take-off
+    return _result(setup, traj, samples.rows(slice(0, -1)), samples.rows(slice(-1, None)))
 
 
-def _result(setup, traj, hist) -> VaultResult:
+def _result(setup, traj, hist, final) -> VaultResult:
+    """``hist``: the histories at the output samples; ``final``: the one sample at take-off."""
     model, index = setup.model, setup.index
-    final = evaluate(model, [traj.t_final], [traj.y_final], [traj.mode_final], setup.gymnast_frames, loads=False)
     trunk = index.frames["upper_trunk"]
     data = make_data(model)
     kinematics_at(model, data, traj.t_final, traj.y_final)
