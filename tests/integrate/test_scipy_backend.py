@@ -130,6 +130,34 @@ OMEGA = 2.0 * math.pi  # rad/s
 AMPLITUDE = 0.1  # m
 
 
+# A combined-match two-state set from `handspring reproduce vault` (session 4): at the default
+# tolerances DOP853 tries a stage at t = 0.0204 s with the hand 4e9 m away, where the articulated
+# inertia about the world origin is no longer positive; that stage must reject the step, not end
+# the simulation (it did until session 4, in both backends).
+FAR_STAGE_PARAMETERS = {
+    "contact": {"stiffness": 147079.323248724, "damping": 595.9921630626495},
+    "knuckle": {"stiffness": 390.435100348153, "damping": 5.293952519067821},
+    "shoulder": {"stiffness": 11423.603957719413, "damping": 460.5352360623399},
+    "table": {"stiffness1": 158905.40300171624, "stiffness2": 19439664.893974137, "damping": 213.858367377392},
+    "two_state": {"mu_s": 1.1922250140799673, "mu_k": 0.5485388934305466},
+}
+
+
+def test_a_diverged_trial_stage_rejects_the_step():
+    """With FAR_STAGE_PARAMETERS on demo:vault-L1 at the default tolerances, DOP853 finishes and
+    agrees with the compiled DP5 run: the same switch sequence, take-off within 1e-6 s."""
+    base = default_parameters("two-state")
+    params = base.model_copy(update={k: getattr(base, k).model_copy(update=v) for k, v in FAR_STAGE_PARAMETERS.items()})
+    trial = load_vault_trial(resolve_trial("demo:vault-L1"))
+    setup = setup_vault(trial, params)
+    args = (setup.model, setup.y0, setup.mode0, trial.initial.time, float(trial.time[-1]), SimulationOptions())
+    compiled = run(*args, index=setup.index)
+    reference = run_scipy(*args, index=setup.index, method="DOP853")
+    assert compiled.terminated and reference.terminated
+    assert [s["kind"] for s in reference.switches] == [s["kind"] for s in compiled.switches]
+    assert abs(reference.t_final - compiled.t_final) < 1e-6
+
+
 @pytest.fixture(scope="module")
 def oscillator():
     spec = ModelSpec(gravity=(0.0, 0.0), source="<mass-spring>")

@@ -104,7 +104,7 @@ def _project(ab, k, w, vx, vy, tau):
     ux = ab[k, AB_I01] * w + ab[k, AB_I11] * vx + ab[k, AB_I12] * vy
     uy = ab[k, AB_I02] * w + ab[k, AB_I12] * vx + ab[k, AB_I22] * vy
     d = w * uw + vx * ux + vy * uy
-    if d <= 0.0:  # NaN passes: a trial step that diverged is rejected by the integrator, not here
+    if d <= 0.0:  # a diverged trial stage (rejected by the integrator); NaN passes to its error test
         return False
     u = tau - (w * ab[k, AB_PZ] + vx * ab[k, AB_PX] + vy * ab[k, AB_PY])
     ab[k, AB_UW] = uw

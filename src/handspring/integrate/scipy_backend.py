@@ -43,7 +43,7 @@ import numpy as np
 from scipy.integrate import DOP853, RK23, RK45, solve_ivp
 
 from handspring.engine.data import make_data
-from handspring.engine.forward import STATUS_PENETRATION, rhs
+from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs
 from handspring.engine.model import Model
 from handspring.engine.modes import LOG_KIND_NAMES, apply_event, event_values
 from handspring.errors import InputError, SimulationError
@@ -106,6 +106,12 @@ def _counting_solver(base):
 _SOLVERS = {name: _counting_solver(cls) for name, cls in METHODS.items()}
 
 
+# statuses that, at a trial stage (not at a segment's start), mean the step went too far, so the
+# step is rejected: a contact point driven through its maximum penetration, or a stage so far
+# off (positions of 1e9 m) that the articulated inertia about the world origin loses positivity
+TRIAL_STAGE_REJECTS = (STATUS_PENETRATION, STATUS_SINGULAR_MASS)
+
+
 def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOptions | None = None,
               index=None, method: str = "DOP853", t_out=None) -> Trajectory:
     """Integrate the hybrid system from t0 until take-off or t_end (s) with solve_ivp.
@@ -144,7 +150,7 @@ def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: Simulat
     def f(t, y):
         status = rhs(model, data, t, y, mode, dydt)
         if status != 0:
-            if status == STATUS_PENETRATION and not (t == seg["t"] and np.array_equal(y, seg["y"])):
+            if status in TRIAL_STAGE_REJECTS and not (t == seg["t"] and np.array_equal(y, seg["y"])):
                 last["t"] = np.nan
                 return np.full_like(y, np.nan)  # rejects the trial step (compiled loop: retry shorter)
             _raise_status(status, t, int(data.status[1]), index, options)
