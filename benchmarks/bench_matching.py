@@ -6,12 +6,16 @@
   2 local worker processes and a Dask LocalCluster of 2 worker processes:
   wall time, simulations per second, and the 2-worker / 1-worker and
   Dask / local ratios. Worker start-up is included (it is part of a run).
+* The steady-state throughput of one population batch (workers started and
+  warm): by default 50 uniform random sets within the bounds; with
+  ``--journal DIR/journal.npz`` the last population a match evaluated
+  (evolved sets run longer contacts, so this is what a whole run sees).
 * Landing Nelder–Mead, Model 3, demo:landing-FR, up to ``--landing-iterations``
   iterations: wall time and final score.
 
 Usage::
 
-    python benchmarks/bench_matching.py [--generations 20] [--landing-iterations 1000] [--json out.json]
+    python benchmarks/bench_matching.py [--generations 20] [--landing-iterations 1000] [--journal J] [--json out.json]
 """
 
 from __future__ import annotations
@@ -69,13 +73,20 @@ def vault_run(evaluator_name: str, generations: int, population: int) -> dict:
             "simulations_per_s": sims / wall, "best": r.score}
 
 
-def batch_throughput(population: int, repeats: int = 4) -> dict:
-    """Steady-state simulations per second of one population batch (workers started and warm)."""
+def batch_throughput(population: int, repeats: int = 4, journal: Path | None = None) -> dict:
+    """Steady-state simulations per second of one population batch (workers started and warm):
+    uniform random sets, or the last ``population`` rows of a match's ``journal.npz``."""
     import numpy as np
 
     space = vault_space("two-state")
     objective = VaultObjective(TRIALS, "two-state", space)
-    X = space.from_unit(np.random.default_rng(0).uniform(size=(population, space.size)))
+    if journal is None:
+        X = space.from_unit(np.random.default_rng(0).uniform(size=(population, space.size)))
+    else:
+        with np.load(journal) as saved:
+            X = saved["x"][-population:]
+        if X.shape[1] != space.size:
+            raise SystemExit(f"{journal}: {X.shape[1]} parameters per row, the two-state space has {space.size}")
     rates = {}
     for name in ("serial", "local-2", "dask"):
         if name == "dask":
@@ -97,7 +108,8 @@ def batch_throughput(population: int, repeats: int = 4) -> dict:
             if name == "dask":
                 client.close()
                 cluster.close()
-    return {"simulations_per_s": rates, "ratio_2_workers": rates["local-2"] / rates["serial"],
+    return {"batch": "random" if journal is None else str(journal), "simulations_per_s": rates,
+            "ratio_2_workers": rates["local-2"] / rates["serial"],
             "ratio_dask_local": rates["dask"] / rates["local-2"]}
 
 
@@ -120,6 +132,7 @@ def main(argv=None) -> None:
     ap.add_argument("--population", type=int, default=50)
     ap.add_argument("--landing-iterations", type=int, default=1000)
     ap.add_argument("--skip-landing", action="store_true")
+    ap.add_argument("--journal", type=Path, help="time the batch on the last population of this match journal")
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
     results = {"machine": machine_info(), "vault": []}
@@ -133,10 +146,10 @@ def main(argv=None) -> None:
     results["ratio_dask_local"] = by["dask"]["simulations_per_s"] / by["local-2"]["simulations_per_s"]
     print(f"2 workers / 1: {results['ratio_2_workers']:.2f}x   Dask / local (2 workers): "
           f"{results['ratio_dask_local']:.2f}")
-    results["batch"] = batch_throughput(args.population)
+    results["batch"] = batch_throughput(args.population, journal=args.journal)
     b = results["batch"]
     rates = {k: round(v, 1) for k, v in b["simulations_per_s"].items()}
-    print(f"batch throughput (warm workers, population {args.population}): {rates} sims/s; "
+    print(f"batch throughput ({b['batch']} population of {args.population}, warm workers): {rates} sims/s; "
           f"2 workers / 1: {b['ratio_2_workers']:.2f}x; Dask / local: {b['ratio_dask_local']:.2f}")
     if not args.skip_landing:
         results["landing"] = landing_run(args.landing_iterations)
