@@ -55,8 +55,13 @@ from handspring.forces.springs import spring_forces
 STATUS_SINGULAR_MASS = 2
 STATUS_PENETRATION = 3
 
+# load_state, collect_forces and solve_accelerations are inlined into forward (and so into every
+# integrator stage): each non-inlined call that passes the Model and Data tuples cost measurably
+# (vault contact 5.57 -> 4.82 ms, landing Model 1 4.35 -> 3.99 ms). The stages they call stay
+# separate functions: inlining those too gained 1-2 % for minutes more compile time.
 
-@kernel
+
+@kernel(inline=True)
 def load_state(model, data, y):
     """Copy the free coordinates, velocities and auxiliary states from y; set the column map."""
     nfree = model.n_free
@@ -70,7 +75,7 @@ def load_state(model, data, y):
         data.aux[AUX_VALUE, j] = y[2 * nfree + j]
 
 
-@kernel
+@kernel(inline=True)
 def collect_forces(model, data, t, mode, ncol):
     """Force stage at time t (s): every force element into its own
     generalised-force row and their sum into ``GEN_QFRC_APPLIED`` (gravity and
@@ -111,7 +116,7 @@ def locked_column(model, mode, r):
     return model.frame_i[model.friction_i[r, FRICTION_LOCK_COORD], FRAME_FREE_INDEX]
 
 
-@kernel
+@kernel(inline=True)
 def solve_accelerations(model, data, mode):
     """Acceleration stage: q̈ of the free coordinates (articulated-body solve),
     locked ones held at 0, and the holding forces of sticking elements."""
