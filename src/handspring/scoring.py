@@ -78,6 +78,12 @@ N_SYSTEM = 5  # S1..S5
 # ----------------------------------------------------------------------------
 # input checks
 
+SIM_NOT_FINITE = "simulated values must be finite (NaN or inf found)"
+REC_INF = "recorded values must be finite or NaN (inf found)"
+NO_MEASURED_VALUE = "no measured value (all NaN or empty)"
+REC_ZERO = "recorded value is zero: the percentage is undefined"
+
+
 def _field(name: str, part: str) -> str:
     return f"{name}.{part}" if name else part
 
@@ -96,9 +102,9 @@ def _pair(sim, rec, name: str):
         raise InputError(None, _field(name, "sim"),
                          f"shape {s.shape} differs from the recorded shape {r.shape}")
     if not np.isfinite(s).all():
-        raise InputError(None, _field(name, "sim"), "simulated values must be finite (NaN or inf found)")
+        raise InputError(None, _field(name, "sim"), SIM_NOT_FINITE)
     if np.isinf(r).any():
-        raise InputError(None, _field(name, "rec"), "recorded values must be finite or NaN (inf found)")
+        raise InputError(None, _field(name, "rec"), REC_INF)
     return s, r
 
 
@@ -111,11 +117,11 @@ def _scalar_pair(sim, rec, name: str):
         return None
     s, r = float(sim), float(rec)
     if not math.isfinite(s):
-        raise InputError(None, _field(name, "sim"), "simulated values must be finite (NaN or inf found)")
+        raise InputError(None, _field(name, "sim"), SIM_NOT_FINITE)
     if math.isinf(r):
-        raise InputError(None, _field(name, "rec"), "recorded values must be finite or NaN (inf found)")
+        raise InputError(None, _field(name, "rec"), REC_INF)
     if math.isnan(r):
-        raise InputError(None, _field(name, "rec"), "no measured value (all NaN or empty)")
+        raise InputError(None, _field(name, "rec"), NO_MEASURED_VALUE)
     return s, r
 
 
@@ -217,14 +223,14 @@ def percent_difference(sim, rec, *, name: str = ""):
     if scalars is not None:
         s, r = scalars
         if r == 0.0:
-            raise InputError(None, _field(name, "rec"), "recorded value is zero: the percentage is undefined")
+            raise InputError(None, _field(name, "rec"), REC_ZERO)
         return 100.0 * abs(s - r) / abs(r)
     s, r = _pair(sim, rec, name)
     measured = ~np.isnan(r)
     if not measured.any():
-        raise InputError(None, _field(name, "rec"), "no measured value (all NaN or empty)")
+        raise InputError(None, _field(name, "rec"), NO_MEASURED_VALUE)
     if (r[measured] == 0.0).any():
-        raise InputError(None, _field(name, "rec"), "recorded value is zero: the percentage is undefined")
+        raise InputError(None, _field(name, "rec"), REC_ZERO)
     out = np.full(r.shape, np.nan)
     out[measured] = 100.0 * np.abs(s[measured] - r[measured]) / np.abs(r[measured])
     return float(out) if out.ndim == 0 else out
@@ -255,7 +261,7 @@ def angle_difference_deg(sim, rec, *, name: str = ""):
     s, r = _pair(sim, rec, name)
     measured = ~np.isnan(r)
     if not measured.any():
-        raise InputError(None, _field(name, "rec"), "no measured value (all NaN or empty)")
+        raise InputError(None, _field(name, "rec"), NO_MEASURED_VALUE)
     out = np.full(r.shape, np.nan)
     out[measured] = np.degrees(np.abs(_wrap_rad(s[measured] - r[measured])))
     return float(out) if out.ndim == 0 else out

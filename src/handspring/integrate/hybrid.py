@@ -10,7 +10,7 @@ first stage, so no step straddles a discontinuity.
 
 from __future__ import annotations
 
-from handspring.engine.forward import rhs
+from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs
 from handspring.engine.jit import copy_into, kernel
 from handspring.engine.modes import apply_event, event_values
 from handspring.integrate.events import locate_root
@@ -19,8 +19,6 @@ from handspring.integrate.steppers import METHOD_DP5, dense_eval, new_step_facto
 
 STATUS_MAX_STEPS = 10
 STATUS_STEP_COLLAPSE = 11
-STATUS_PENETRATION = 3
-STATUS_SINGULAR = 2  # forward's singular articulated inertia, or the W-method's singular iteration matrix
 END_TIME = 0
 END_TERMINAL_EVENT = 1
 MIN_STEP = 1e-12  # s
@@ -116,7 +114,7 @@ def integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max
             jac_age = 0
         st, err, calls = take_step(method, model, data, t, y, h, mode, K, y_new, ytmp, work, mats, piv, rtol, atol)
         counters[2] += calls
-        if st == STATUS_PENETRATION or st == STATUS_SINGULAR:
+        if st == STATUS_PENETRATION or st == STATUS_SINGULAR_MASS:  # (also the W-method's singular matrix)
             # a trial stage went too deep or so far off that the articulated inertia lost its
             # positivity (or the iteration matrix failed): retry shorter
             if h <= 1e3 * MIN_STEP:
