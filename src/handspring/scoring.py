@@ -209,6 +209,13 @@ def rms_difference_deg(sim_rad, rec_rad, *, name: str = "") -> float:
 # ----------------------------------------------------------------------------
 # value components
 
+def _percent(s: np.ndarray, r: np.ndarray, name: str) -> np.ndarray:
+    """100 · |s − r| / |r| of measured samples (no NaN in r; a zero r is refused)."""
+    if (r == 0.0).any():
+        raise InputError(None, _field(name, "rec"), REC_ZERO)
+    return 100.0 * np.abs(s - r) / np.abs(r)
+
+
 def percent_difference(sim, rec, *, name: str = ""):
     """Percentage difference relative to the recorded value, elementwise.
 
@@ -229,10 +236,8 @@ def percent_difference(sim, rec, *, name: str = ""):
     measured = ~np.isnan(r)
     if not measured.any():
         raise InputError(None, _field(name, "rec"), NO_MEASURED_VALUE)
-    if (r[measured] == 0.0).any():
-        raise InputError(None, _field(name, "rec"), REC_ZERO)
     out = np.full(r.shape, np.nan)
-    out[measured] = 100.0 * np.abs(s[measured] - r[measured]) / np.abs(r[measured])
+    out[measured] = _percent(s[measured], r[measured], name)
     return float(out) if out.ndim == 0 else out
 
 
@@ -244,7 +249,7 @@ def mean_percent_difference(sim, rec, *, name: str = "") -> float:
     (m) of the fingertip, knuckle and palm base, three values each.
     """
     s, r = _measured(sim, rec, name)
-    return float(percent_difference(s, r, name=name).mean())
+    return float(_percent(s, r, name).mean())
 
 
 def angle_difference_deg(sim, rec, *, name: str = ""):
@@ -270,15 +275,21 @@ def angle_difference_deg(sim, rec, *, name: str = ""):
 # ----------------------------------------------------------------------------
 # scores
 
-def _components(values, n: int, field: str) -> np.ndarray:
-    try:
-        a = np.asarray(values, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(None, field, f"not numeric ({exc})") from None
-    if a.shape != (n,):
-        raise InputError(None, field, f"expected {n} components, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        bad = [f"{field[0].upper()}{i + 1}" for i in np.flatnonzero(~np.isfinite(a))]
+def _components(values, n: int, field: str) -> list[float]:
+    if isinstance(values, (list, tuple)) and all(isinstance(v, float) for v in values):
+        a = values  # the usual case (vault_components): no array needed
+    else:
+        try:
+            a = np.asarray(values, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InputError(None, field, f"not numeric ({exc})") from None
+        if a.shape != (n,):
+            raise InputError(None, field, f"expected {n} components, got shape {a.shape}")
+        a = a.tolist()
+    if len(a) != n:
+        raise InputError(None, field, f"expected {n} components, got shape ({len(a)},)")
+    bad = [f"{field[0].upper()}{i + 1}" for i, v in enumerate(a) if not math.isfinite(v)]
+    if bad:
         raise InputError(None, field, f"components must be finite ({', '.join(bad)} not)")
     return a
 
@@ -293,7 +304,7 @@ def vault_score(p: Sequence[float], s: Sequence[float]) -> tuple[float, float, f
     """
     a = _components(p, N_PERFORMANCE, "p")
     b = _components(s, N_SYSTEM, "s")
-    sp, ss = float(np.sum(a * a)), float(np.sum(b * b))
+    sp, ss = sum(v * v for v in a), sum(v * v for v in b)
     return (math.sqrt(sp / N_PERFORMANCE), math.sqrt(ss / N_SYSTEM),
             math.sqrt(sp / (2 * N_PERFORMANCE) + ss / (2 * N_SYSTEM)))
 

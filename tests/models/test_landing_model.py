@@ -150,6 +150,21 @@ def test_summary_has_the_issue_keys(results):
     assert s["peak_vgrf"] > 3 * 78.2 * G
 
 
+def test_kinematic_outputs_give_the_same_score_inputs():
+    """simulate_landing(outputs="kinematics") (what the match objective runs) gives the same
+    GRFs and angles bit for bit, and NaN rather than silently zero joint reactions, bending
+    moments and joint torques (Model 3: the bone-on-bone load needs the muscle forces too)."""
+    full = simulate_landing(P, "forward", 3)
+    light = simulate_landing(P, "forward", 3, outputs="kinematics")
+    np.testing.assert_array_equal(light.vgrf, full.vgrf)
+    np.testing.assert_array_equal(light.hgrf, full.hgrf)
+    for name, angle in full.angles.items():
+        np.testing.assert_array_equal(light.angles[name], angle, err_msg=name)
+    for loads in (light.jrf, light.bending_moment, light.joint_torque):
+        assert all(np.isnan(v).all() for v in loads.values())
+    assert np.isfinite(full.jrf["ankle"]).all() and full.jrf["ankle"].max() > 1000.0
+
+
 def test_vgrf_starts_tared(results):
     r = results["forward", 1]
     assert abs(r.vgrf[0]) < 1.0 and abs(r.hgrf[0]) < 1.0

@@ -235,18 +235,28 @@ def test_joint_torques(name, friction):
 # --------------------------------------------------------------------------- flight
 
 
-def test_histories_without_loads_differ_only_in_the_loads():
-    """simulate_vault(loads=False) (what the match objective runs) gives the same take-off and
-    the same histories bit for bit, except the required joint torques and joint reactions, which
-    are NaN rather than silently zero."""
+def test_lighter_outputs_differ_only_in_what_they_leave_out():
+    """simulate_vault(outputs="dynamics") and (outputs="kinematics", what the match objective
+    runs) give the same take-off and the same histories bit for bit, except what each level
+    leaves out, which is NaN rather than silently zero: the required joint torques and joint
+    reactions, and for kinematics also the accelerations, forces and actuator table."""
     tr = trial("vault-L1")
     params = default_parameters("two-state")
-    full, light = simulate_vault(tr, params), simulate_vault(tr, params, loads=False)
-    assert light.takeoff == full.takeoff and light.contact_time == full.contact_time
-    for field in ("q", "qd", "qdd", "gap", "s", "fn", "ft", "com", "angular_momentum", "frame_xy"):
-        np.testing.assert_array_equal(getattr(light.histories, field), getattr(full.histories, field))
-    assert np.isnan(light.histories.tau).all() and np.isnan(light.histories.reactions).all()
+    full = simulate_vault(tr, params)
+    kinematic = ("q", "qd", "gap", "s", "vn", "vt", "com", "angular_momentum", "frame_angle", "frame_omega",
+                 "frame_xy", "contact_xy")
+    dynamic = ("qdd", "fn", "ft", "friction_vt", "friction_hold", "actuator")
+    for outputs, kept, dropped in (("dynamics", kinematic + dynamic, ("tau", "reactions")),
+                                   ("kinematics", kinematic, dynamic + ("tau", "reactions"))):
+        light = simulate_vault(tr, params, outputs=outputs)
+        assert light.takeoff == full.takeoff and light.contact_time == full.contact_time, outputs
+        for field in kept:
+            np.testing.assert_array_equal(getattr(light.histories, field), getattr(full.histories, field),
+                                          err_msg=f"{outputs}: {field}")
+        for field in dropped:
+            assert np.isnan(getattr(light.histories, field)).all(), f"{outputs}: {field} not NaN"
     assert np.isfinite(full.histories.tau).all() and np.abs(full.histories.reactions).max() > 100.0
+    assert np.abs(full.histories.fn).max() > 100.0 and np.abs(full.histories.frame_omega).max() > 1.0
 
 
 @pytest.mark.parametrize("name", DEMOS)

@@ -8,6 +8,8 @@ derived histories at the output samples in a second compiled pass.
 
 from __future__ import annotations
 
+import math
+import numbers
 import time
 from dataclasses import dataclass, field, fields
 
@@ -25,7 +27,7 @@ from handspring.engine.model import (
     state_size,
 )
 from handspring.engine.modes import LOG_KIND_NAMES
-from handspring.engine.outputs import evaluate_samples
+from handspring.engine.outputs import OUTPUT_DYNAMICS, OUTPUT_KINEMATICS, OUTPUT_LOADS, evaluate_samples
 from handspring.errors import InputError, SimulationError
 from handspring.integrate.hybrid import END_TERMINAL_EVENT, integrate_hybrid
 from handspring.integrate.steppers import METHOD_NAMES
@@ -49,7 +51,7 @@ class SimulationOptions:
     def validate(self):
         for name in ("rtol", "atol", "event_tol", "output_dt"):
             v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
+            if not (isinstance(v, numbers.Real) and math.isfinite(v) and v > 0):
                 raise InputError("<options>", name, f"must be a positive number, got {v!r}")
         if not self.h_max > 0:
             raise InputError("<options>", "h_max", "must be positive")
@@ -180,11 +182,9 @@ def run(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOpt
     if status != 0:
         _raise_status(status, t_final, int(data.status[1]), index, options)
     n_out = int(counters[5])
-    switches = [
-        dict(time=float(log_t[k]), kind=LOG_KIND_NAMES.get(int(log_i[k, 0]), str(log_i[k, 0])),
-             index=int(log_i[k, 1]), old=int(log_i[k, 2]), new=int(log_i[k, 3]), value=float(log_v[k]))
-        for k in range(int(counters[4]))
-    ]
+    m = int(counters[4])  # Python lists first: indexing the arrays element by element costs more
+    switches = [dict(time=t, kind=LOG_KIND_NAMES.get(kind, str(kind)), index=i, old=old, new=new, value=v)
+                for t, (kind, i, old, new), v in zip(log_t[:m].tolist(), log_i[:m].tolist(), log_v[:m].tolist())]
     return Trajectory(
         t=t_out[:n_out].copy(), y=y_out[:n_out].copy(), mode=mode_out[:n_out].copy(), switches=switches,
         t_final=float(t_final), y_final=final_y, mode_final=final_mode,
@@ -219,6 +219,7 @@ class Histories:
     reactions: np.ndarray  # (n, n_frame, 3): force x, y (N) and moment (N·m) each joint transmits
     angular_momentum: np.ndarray  # (n,) about the group CoM
     frame_angle: np.ndarray  # (n, n_frame) world angle of every frame (rad)
+    frame_omega: np.ndarray  # (n, n_frame) world angular velocity of every frame (rad/s)
     frame_xy: np.ndarray  # (n, n_frame, 2) world position of every frame origin (m)
     contact_xy: np.ndarray  # (n, n_contact, 2) world position of every contact point (m)
     actuator: np.ndarray  # (n, n_actuator, 5) net torque (N·m), extensor and flexor torques (N·m, one
@@ -230,12 +231,23 @@ class Histories:
         return Histories(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
 
-def evaluate(model: Model, t, y, mode, group_frames, loads: bool = True) -> Histories:
+OUTPUT_LEVELS = {"kinematics": OUTPUT_KINEMATICS, "dynamics": OUTPUT_DYNAMICS, "loads": OUTPUT_LOADS}
+_DYNAMICS_FIELDS = ("qdd", "fn", "ft", "friction_vt", "friction_hold", "actuator")
+_LOADS_FIELDS = ("tau", "reactions")
+
+
+def evaluate(model: Model, t, y, mode, group_frames, outputs: str = "loads") -> Histories:
     """Derived histories at samples (t, y, mode) for the bodies in ``group_frames``.
 
-    ``loads=False`` skips the inverse dynamics and the joint reactions (a
-    third of the cost; what a score needs does not use them): ``tau`` and
-    ``reactions`` are then NaN."""
+    ``outputs`` (:mod:`handspring.engine.outputs`): ``"loads"`` (everything),
+    ``"dynamics"`` (no inverse dynamics and joint reactions, about two
+    thirds of the cost: ``tau`` and ``reactions`` are NaN) or
+    ``"kinematics"`` (positions and velocities only, about half again:
+    accelerations, forces and the actuator table are NaN too). A score needs
+    only the kinematics."""
+    if outputs not in OUTPUT_LEVELS:
+        raise InputError("<options>", "outputs", f"must be one of {', '.join(OUTPUT_LEVELS)}, got {outputs!r}")
+    level = OUTPUT_LEVELS[outputs]
     t = np.ascontiguousarray(t, float)
     y = np.ascontiguousarray(np.atleast_2d(y), float)
     mode = np.ascontiguousarray(np.atleast_2d(mode), np.int64)
@@ -244,17 +256,17 @@ def evaluate(model: Model, t, y, mode, group_frames, loads: bool = True) -> Hist
     out = dict(q=z((n, nf)), qd=z((n, nf)), qdd=z((n, nf)), tau=z((n, nf)), gap=z((n, nc)), s=z((n, nc)), vn=z((n, nc)),
                vt=z((n, nc)), fn=z((n, nc)), ft=z((n, nc)), friction_vt=z((n, nr)), friction_hold=z((n, nr)),
                com=z((n, 4)), angular_momentum=z(n), reactions=z((n, nf, 3)), frame_angle=z((n, nf)),
-               actuator=z((n, model.n_actuator, 5)), frame_xy=z((n, nf, 2)),
+               frame_omega=z((n, nf)), actuator=z((n, model.n_actuator, 5)), frame_xy=z((n, nf, 2)),
                contact_xy=z((n, nc, 2)))
     data = make_data(model)
     status = evaluate_samples(model, data, t, y, mode, n, np.asarray(group_frames, np.int64), out["q"], out["qd"],
                               out["qdd"], out["tau"], out["gap"], out["s"], out["vn"], out["vt"], out["fn"], out["ft"],
                               out["friction_vt"], out["friction_hold"], out["com"], out["angular_momentum"],
-                              out["reactions"], out["frame_angle"], out["actuator"], out["frame_xy"],
-                              out["contact_xy"], loads)
+                              out["reactions"], out["frame_angle"], out["frame_omega"], out["actuator"], out["frame_xy"],
+                              out["contact_xy"], level)
     if status != 0:
         raise SimulationError(float(t[0]) if n else 0.0, f"output evaluation failed with status {status}")
-    if not loads:
-        out["tau"][:] = np.nan
-        out["reactions"][:] = np.nan
+    skipped = (_DYNAMICS_FIELDS if level < OUTPUT_DYNAMICS else ()) + (_LOADS_FIELDS if level < OUTPUT_LOADS else ())
+    for name in skipped:
+        out[name][:] = np.nan
     return Histories(t=t, mode=mode, **out)

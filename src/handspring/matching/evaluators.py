@@ -158,7 +158,9 @@ class DaskEvaluator:
 
     def __call__(self, X) -> np.ndarray:
         X = np.atleast_2d(X)
-        slices = _chunks(X.shape[0], 2 * self.workers)
+        # one task per worker thread: each task costs a few ms of scheduling (measured on 2 workers:
+        # two tasks per thread gave 0.85 of the local pool's throughput, one 0.88)
+        slices = _chunks(X.shape[0], self.workers)
         futures = [self.client.submit(score_rows_cached, self._key, self._objective, X[s], retries=self.retries,
                                       pure=False) for s in slices]
         out = np.full(X.shape[0], np.nan)

@@ -102,7 +102,7 @@ class LandingObjective:
     def components(self, x) -> dict:
         trial, setup = self.setup_for(x)
         try:
-            result = simulate_landing(self.params, trial.vault, self.model, setup=setup)
+            result = simulate_landing(self.params, trial.vault, self.model, setup=setup, outputs="kinematics")
             return landing_components(result, trial)
         except (SimulationError, InputError) as exc:
             return {"score": FAILED_SCORE, "error": str(exc)}

@@ -83,7 +83,7 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
             "lower": space.lower.tolist(), "upper": space.upper.tolist(), **(identity or {})}
     journal = Journal.open(out, meta, space.size, resume)
     history: list = []
-    best = {"x": None, "f": np.inf}
+    best = {"x": None, "f": np.inf, "written": None}  # written: the best score the best files hold
     start_time = time.perf_counter()
     computed = {"n": 0}
     bar = _Progress(generations, progress, f"{optimizer} ({space.size} parameters)")
@@ -132,11 +132,12 @@ def _write_checkpoint(out: Path, history, space, best, write_best) -> None:
     lines = ["generation,evaluations,best,mean,wall_s"] + [
         f"{h['generation']},{h['evaluations']},{h['best']!r},{h['mean']!r},{h['wall_s']:.4f}" for h in history]
     atomic_write_text(out / "history.csv", "\n".join(lines) + "\n")
-    if best["x"] is not None:
+    if best["x"] is not None and best["written"] != best["f"]:  # rewritten only when the best changed
         atomic_write_text(out / "best.json", json.dumps({"score": best["f"], "parameters": space.as_dict(best["x"])},
                                                         indent=2))
         if write_best is not None:
             write_best(best["x"], out)
+        best["written"] = best["f"]
 
 
 def _versions() -> dict:

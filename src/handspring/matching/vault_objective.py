@@ -177,7 +177,7 @@ class VaultObjective:
         for problem in self.problems():
             setup = problem.patched_setup(values)
             try:
-                result = simulate_vault(problem.trial, setup.params, self.options, setup=setup, loads=False)
+                result = simulate_vault(problem.trial, setup.params, self.options, setup=setup, outputs="kinematics")
                 out.append(vault_components(result, problem.trial))
             except (SimulationError, InputError) as exc:
                 out.append({"overall": FAILED_SCORE, "error": str(exc)})

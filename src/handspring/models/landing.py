@@ -377,15 +377,20 @@ def landing_options(rtol: float | None = None, atol: float | None = None, **kw) 
 
 def simulate_landing(params: LandingParameters, vault: str = "backward", model: int = 1, activations=None,
                      options: SimulationOptions | None = None, setup: LandingSetup | None = None,
-                     duration: float = DURATION) -> LandingResult:
-    """Simulate the first ``duration`` seconds (default 100 ms) after touchdown."""
+                     duration: float = DURATION, outputs: str = "loads") -> LandingResult:
+    """Simulate the first ``duration`` seconds (default 100 ms) after touchdown.
+
+    ``outputs`` (:func:`handspring.integrate.simulate.evaluate`): ``"loads"``
+    everything; ``"kinematics"`` is all a score uses (GRFs from the mat
+    layers' motion, angles): joint reactions, bending moments and joint
+    torques are then NaN (the match objective)."""
     setup = setup or setup_landing(params, vault, model, activations)
     options = options or landing_options()
     if options.stop_at_takeoff:
         options = SimulationOptions(**{**options.__dict__, "stop_at_takeoff": False})
     traj = run(setup.model, setup.y0, setup.mode0, 0.0, duration, options, index=setup.index,
                t_out=np.linspace(0.0, duration, int(round(duration / options.output_dt)) + 1))
-    hist = evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames)
+    hist = evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames, outputs)
     return landing_result(setup, traj, hist)
 
 

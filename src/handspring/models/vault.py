@@ -281,11 +281,13 @@ class VaultResult:
 
 
 def simulate_vault(trial, params: VaultParameters, options: SimulationOptions | None = None,
-                   setup: VaultSetup | None = None, loads: bool = True) -> VaultResult:
+                   setup: VaultSetup | None = None, outputs: str = "loads") -> VaultResult:
     """Simulate one table contact of ``trial`` with ``params``.
 
-    ``loads=False``: no joint reactions or required joint torques in the
-    histories (NaN); for scores, which do not use them."""
+    ``outputs``: what the histories hold (:func:`handspring.integrate.simulate.evaluate`):
+    ``"loads"`` everything; ``"dynamics"`` no joint reactions or required
+    joint torques (NaN); ``"kinematics"`` no accelerations or forces either,
+    all a score uses (the match objective). The take-off state is the same."""
     setup = setup or setup_vault(trial, params)
     options = options or SimulationOptions()
     t0 = trial.initial.time
@@ -295,7 +297,7 @@ def simulate_vault(trial, params: VaultParameters, options: SimulationOptions | 
         raise SimulationError(traj.t_final, f"trial {trial.name} ends at {t_end:.4f} s before take-off; "
                               "the trial's joint angles must cover the whole contact")
     samples = evaluate(setup.model, np.append(traj.t, traj.t_final), np.vstack([traj.y, traj.y_final]),
-                       np.vstack([traj.mode, traj.mode_final]), setup.gymnast_frames, loads)  # + take-off
+                       np.vstack([traj.mode, traj.mode_final]), setup.gymnast_frames, outputs)  # + take-off
     return _result(setup, traj, samples.rows(slice(0, -1)), samples.rows(slice(-1, None)))
 
 
@@ -303,16 +305,14 @@ def _result(setup, traj, hist, final) -> VaultResult:
     """``hist``: the histories at the output samples; ``final``: the one sample at take-off."""
     model, index = setup.model, setup.index
     trunk = index.frames["upper_trunk"]
-    data = make_data(model)
-    kinematics_at(model, data, traj.t_final, traj.y_final)
     switches = [_named_switch(s, index) for s in traj.switches]
     touchdown = next(s["time"] for s in switches if s["kind"] == "contact_onset")
     takeoff = {
         "time": traj.t_final,
         "com_position": final.com[0, :2].tolist(),
         "com_velocity": final.com[0, 2:].tolist(),
-        "trunk_angle": wrap_angle(float(data.frame[trunk, FR_ANGLE] + math.pi)),
-        "trunk_angular_velocity": float(data.frame[trunk, FR_OMEGA]),
+        "trunk_angle": wrap_angle(float(final.frame_angle[0, trunk] + math.pi)),
+        "trunk_angular_velocity": float(final.frame_omega[0, trunk]),
         "table_angle": float(final.q[0, index.coord(TABLE_COORDINATE)]),
         "table_angular_velocity": float(final.qd[0, index.coord(TABLE_COORDINATE)]),
         "angular_momentum": float(final.angular_momentum[0]),

@@ -46,8 +46,8 @@ def vault_components(result, trial) -> dict:
     for key, coord in (("S1", "shoulder_displacement"), ("S2", "table_angle")):
         sim = np.interp(t, h.t, h.q[:, idx.coord(coord)])
         c[key] = rms_difference_percent_of_max(sim, trial.measured_histories[coord], name=key)
-    depression = [float(np.max(np.maximum(-h.gap[:, idx.contacts.index(p)], 0.0)))
-                  for p in ("fingertip", "knuckle", "palm_base")]
+    points = [idx.contacts.index(p) for p in ("fingertip", "knuckle", "palm_base")]
+    depression = np.maximum(-h.gap[:, points], 0.0).max(axis=0)
     c["S3"] = mean_percent_difference(depression, m.max_depression, name="S3")
     c["S4"] = percent_difference(float(np.max(np.abs(fingertip_tangential(result)))), m.max_fingertip_displacement,
                                  name="S4")
