@@ -59,25 +59,35 @@ def _write_vault_best(objective):
     return write
 
 
+def _start_workers(evaluator) -> None:
+    """Start local workers now: each builds its models and loads the kernels (about 1.5 s)
+    while the first one to be ready checks the start vector."""
+    start = getattr(evaluator, "start", None)
+    if start is not None:
+        start()
+
+
 def run_vault_match(trials, friction, optimizer, generations, population, workers, scheduler, seed, out, resume,
                     params_file=None, bounds=None, only=None, progress=True, rtol=None):
     from handspring.matching.evaluators import make_evaluator
     from handspring.matching.run import run_match
 
     objective, origins = vault_objective(trials, friction, params_file, bounds, only, rtol)
-    if not resume:
-        for trial, c in zip(trials, objective.components(objective.space.start)):
-            if "error" in c:
-                raise InputError(trial, "(trial)", f"the model cannot simulate this trial with the start "
-                                 f"parameters, so it cannot be matched: {c['error']}")
     evaluator = make_evaluator(objective, workers, scheduler)
     try:
+        _start_workers(evaluator)  # a worker checks the start parameters while the others get ready
+        if not resume:
+            for trial, c in zip(trials, evaluator.components(objective.space.start)):
+                if "error" in c:
+                    raise InputError(trial, "(trial)", f"the model cannot simulate this trial with the start "
+                                     f"parameters, so it cannot be matched: {c['error']}")
         identity = {"model": "vault", "friction": friction, "trials": list(trials), "params_file": str(params_file),
                     "rtol": objective.options.rtol}
         result = run_match(objective, objective.space, optimizer, evaluator, out, seed=seed, generations=generations,
                            population=population, resume=resume, progress=progress,
                            write_best=_write_vault_best(objective), identity=identity,
                            describe={"data_origin": origins})
+        result.best_components = evaluator.components(result.x)
     finally:
         evaluator.close()
     return objective, result, origins
@@ -110,7 +120,7 @@ def match_vault_cmd(
         objective, result, origins = run_vault_match(trial, friction, optimizer, generations, population, workers,
                                                      scheduler, seed, out, resume, params, bounds, only, progress,
                                                      rtol)
-        components = objective.components(result.x)
+        components = result.best_components
     except InputError as exc:
         fail(exc, 2)
     except SimulationError as exc:
@@ -204,10 +214,6 @@ def run_landing_match(trial, model, optimizer, generations, population, workers,
     p = load_landing_parameters(params_file) if params_file else default_landing_parameters()
     loaded = load_landing_trial(resolve_landing_trial(trial))
     objective = LandingObjective(trial, model, landing_space(p, loaded.vault), p)
-    start = objective.components(objective.space.start)
-    if "error" in start and not resume:
-        raise InputError(trial, "(trial)", f"the model cannot simulate this landing with the start activations, "
-                         f"so it cannot be matched: {start['error']}")
 
     from handspring.models.landing_activations import activations_toml
 
@@ -217,10 +223,16 @@ def run_landing_match(trial, model, optimizer, generations, population, workers,
 
     evaluator = make_evaluator(objective, workers, scheduler)
     try:
+        _start_workers(evaluator)  # a worker checks the start activations while the others get ready
+        start = evaluator.components(objective.space.start)
+        if "error" in start and not resume:
+            raise InputError(trial, "(trial)", f"the model cannot simulate this landing with the start "
+                             f"activations, so it cannot be matched: {start['error']}")
         result = run_match(objective, objective.space, optimizer, evaluator, out, seed=seed, generations=generations,
                            population=population, resume=resume, progress=progress, write_best=write_best,
                            identity={"model": f"landing-{model}", "trial": trial, "params_file": str(params_file)},
                            describe={"data_origin": [loaded.origin]})
+        result.best_components = evaluator.components(result.x)
     finally:
         evaluator.close()
     return objective, result, loaded
@@ -248,7 +260,7 @@ def match_landing_cmd(
         check_optimizer(optimizer)
         objective, result, loaded = run_landing_match(trial, model, optimizer, generations, population, workers,
                                                       scheduler, seed, out, resume, params, progress)
-        c = objective.components(result.x)
+        c = result.best_components
     except InputError as exc:
         fail(exc, 2)
     except SimulationError as exc:

@@ -17,6 +17,21 @@ class Sphere:
     def __call__(self, x) -> float:
         return float(np.sum((np.asarray(x) - self.centre) ** 2))
 
+    def components(self, x) -> dict:
+        """The score and the process that computed it."""
+        return {"overall": self(x), "pid": os.getpid()}
+
+
+class WarmSphere(Sphere):
+    """A Sphere whose ``warm_up`` leaves a file named after its process in ``directory``."""
+
+    def __init__(self, centre, directory):
+        super().__init__(centre)
+        self.directory = str(directory)
+
+    def warm_up(self) -> None:
+        (Path(self.directory) / str(os.getpid())).write_text("warm")
+
 
 class DiesOnce(Sphere):
     """A Sphere whose first call in any process kills that process once (a crashed worker),

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from objectives import DiesOnce, Sphere
+from objectives import DiesOnce, Sphere, WarmSphere
 
 from handspring.errors import InputError
 from handspring.matching.evaluators import DaskEvaluator, LocalEvaluator, SerialEvaluator
@@ -113,6 +113,22 @@ def test_local_pool_equals_serial_and_survives_a_dying_worker(tmp_path):
     finally:
         dying.close()
     assert (tmp_path / "marker").read_text() == "died"
+
+
+def test_started_workers_warm_up_and_compute_components(tmp_path):
+    """LocalEvaluator.start() spawns every worker at once and each runs the objective's
+    warm_up before any task; components(x) is computed by a worker, equal to this process's."""
+    pool = LocalEvaluator(WarmSphere(CENTRE, tmp_path), 2)
+    try:
+        pool.start()
+        c = pool.components(SPACE.start)
+        assert c["overall"] == Sphere(CENTRE)(SPACE.start) and c["pid"] != os.getpid()
+        assert str(c["pid"]) in {f.name for f in tmp_path.iterdir()}  # warmed up before the task ran
+    finally:
+        pool.close()  # waits for both workers, so both have run their initializer
+    warmed = {f.name for f in tmp_path.iterdir()}
+    assert len(warmed) == 2 and str(os.getpid()) not in warmed
+    assert SerialEvaluator(Sphere(CENTRE)).components(SPACE.start)["pid"] == os.getpid()
 
 
 def test_dask_local_cluster_equals_local_run(tmp_path):

@@ -43,6 +43,18 @@ def test_patched_model_equals_rebuilt_model(friction):
         np.testing.assert_array_equal(patched.y0, rebuilt.y0)
 
 
+def test_matching_mu_k_alone_still_repairs_mu_s_in_the_model():
+    """With only μ_k matched, a μ_k above the start μ_s raises μ_s in the patched model too (the
+    repair is not only in the parameter file)."""
+    space = vault_space("two-state").subset(["two_state.mu_k"])
+    problem = VaultObjective(("demo:vault-L2",), "two-state", space).problems()[0]
+    mu_k = problem.base.two_state.mu_s + 0.1
+    patched = problem.patched_setup({"two_state.mu_k": mu_k})
+    rebuilt = setup_vault(problem.trial, with_values(problem.base, {"two_state.mu_k": mu_k}))
+    assert patched.params.two_state.mu_s == mu_k
+    np.testing.assert_array_equal(patched.model.friction_f, rebuilt.model.friction_f)
+
+
 def test_mu_s_is_repaired_and_failures_score_high(tmp_path):
     p = with_values(default_parameters("two-state"), {"two_state.mu_k": 0.9, "two_state.mu_s": 0.5})
     assert p.two_state.mu_s == p.two_state.mu_k == 0.9

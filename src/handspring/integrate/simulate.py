@@ -228,8 +228,10 @@ class Histories:
 
     def rows(self, index: slice) -> Histories:
         """The histories at the samples ``index`` selects (views, not copies)."""
-        return Histories(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+        return Histories(**{name: getattr(self, name)[index] for name in HISTORY_FIELDS})
 
+
+HISTORY_FIELDS = tuple(f.name for f in fields(Histories))
 
 OUTPUT_LEVELS = {"kinematics": OUTPUT_KINEMATICS, "dynamics": OUTPUT_DYNAMICS, "loads": OUTPUT_LOADS}
 _DYNAMICS_FIELDS = ("qdd", "fn", "ft", "friction_vt", "friction_hold", "actuator")

@@ -70,6 +70,10 @@ class SerialEvaluator:
     def __call__(self, X) -> np.ndarray:
         return score_rows(self.objective, X)
 
+    def components(self, x):
+        """The objective's score components of one vector (``objective.components(x)``)."""
+        return self.objective.components(x)
+
     def close(self) -> None:
         pass
 
@@ -78,10 +82,24 @@ def _init_worker(objective) -> None:
     global _WORKER_OBJECTIVE
     _WORKER_OBJECTIVE = objective
     os.environ.setdefault("OMP_NUM_THREADS", "1")
+    warm_up = getattr(objective, "warm_up", None)
+    if warm_up is not None:
+        try:
+            warm_up()  # build the compiled models and load the kernels before the first batch arrives
+        except Exception:  # noqa: BLE001 - only a head start: a real task reports any error itself
+            pass
 
 
 def _score_in_worker(rows) -> np.ndarray:
     return score_rows(_WORKER_OBJECTIVE, rows)
+
+
+def _started() -> bool:
+    return True
+
+
+def _components_in_worker(x):
+    return _WORKER_OBJECTIVE.components(x)
 
 
 class LocalEvaluator:
@@ -101,6 +119,14 @@ class LocalEvaluator:
         ctx = multiprocessing.get_context("spawn")
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init_worker,
                                          initargs=(self.objective,))
+
+    def start(self) -> None:
+        """Start the workers now, without waiting: each imports the package, builds its models
+        and loads the compiled kernels (``warm_up``, about 1.5 s) while the caller does other work."""
+        if self._pool is None:
+            self._start()
+            for _ in range(self.workers):  # the pool spawns a process per task it cannot place
+                self._pool.submit(_started)
 
     def __call__(self, X) -> np.ndarray:
         X = np.atleast_2d(X)
@@ -122,6 +148,17 @@ class LocalEvaluator:
             self._pool = None
             pending = failed
         raise RuntimeError(f"local workers kept dying: {len(pending)} chunks unscored after {self.retries} retries")
+
+    def components(self, x):
+        """The objective's score components of one vector, computed by a worker (so this process
+        need not build the models and load the kernels itself)."""
+        self.start()
+        try:
+            return self._pool.submit(_components_in_worker, np.asarray(x, float)).result()
+        except BrokenProcessPool:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+            return self.objective.components(x)
 
     def close(self) -> None:
         if self._pool is not None:
@@ -167,6 +204,10 @@ class DaskEvaluator:
         for s, scores in zip(slices, self.client.gather(futures)):
             out[s] = scores
         return out
+
+    def components(self, x):
+        """The objective's score components of one vector, computed in this process."""
+        return self._objective.components(x)
 
     def close(self) -> None:
         if self._own:

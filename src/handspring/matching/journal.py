@@ -75,6 +75,8 @@ class Journal:
         return f, np.isnan(f)
 
     def record(self, X, f) -> None:
+        """Add scored rows (``x`` and ``f`` are replaced by new arrays, never edited in place, so a
+        snapshot of them stays valid)."""
         X = np.ascontiguousarray(np.atleast_2d(X), float)
         f = np.asarray(f, float)
         self.x = np.vstack([self.x, X])
@@ -82,11 +84,13 @@ class Journal:
         for row, v in zip(X, f):
             self._index[row.tobytes()] = float(v)
 
-    def save(self) -> None:
+    def save(self, x=None, f=None) -> None:
+        """Write the journal; ``x``, ``f``: a snapshot of it taken earlier (a background writer's),
+        by default the current rows."""
         import io
 
         buf = io.BytesIO()
-        np.savez(buf, x=self.x, f=self.f, meta=json.dumps(self.meta))
+        np.savez(buf, x=self.x if x is None else x, f=self.f if f is None else f, meta=json.dumps(self.meta))
         atomic_write_bytes(self.path, buf.getvalue())
 
     def __len__(self) -> int:

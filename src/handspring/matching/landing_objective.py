@@ -110,5 +110,9 @@ class LandingObjective:
     def __call__(self, x) -> float:
         return float(self.components(x)["score"])
 
+    def warm_up(self) -> None:
+        """Build the compiled model and load the kernels (one evaluation of the start vector)."""
+        self(self.space.start)
+
     def activations(self, x) -> np.ndarray:
         return activations_from(self.space, x, self.prepare()[2])

@@ -47,7 +47,7 @@ def reproduce_vault(out, optimizer, generations, population, workers, scheduler,
                                                    workers, scheduler, seed, sub, _resume(sub, resume),
                                                    progress=progress)
             times[f"{friction} {label}"] = time.perf_counter() - start
-            for trial, comp in zip(trials, objective.components(result.x)):
+            for trial, comp in zip(trials, result.best_components):
                 rows.append({"friction": friction, "phase": f"match {label}", "trial": trial, **comp})
             if label == "L1+L2":
                 evaluation = VaultObjective((VAULT_EVALUATION,), friction, objective.space, objective.base)
@@ -98,7 +98,7 @@ def reproduce_landing(out, optimizer, generations, population, workers, schedule
                                                           scheduler, seed, sub, _resume(sub, resume),
                                                           progress=progress)
             times[f"{trial} model {model}"] = time.perf_counter() - start
-            comp = objective.components(result.x)
+            comp = result.best_components
             rows.append({"trial": trial, "model": model, **{k: v for k, v in comp.items() if k != "joints"}})
             _, setup = objective.setup_for(result.x)
             matched.append(simulate_landing(objective.params, loaded.vault, model, setup=setup))

@@ -1,6 +1,7 @@
 """One matching run: optimiser + evaluator + journal + outputs in a directory.
 
-Files written to ``out`` (every generation, atomically):
+Files written to ``out`` (every generation, atomically; by a background
+thread while the next generation is scored, one generation at a time):
 
 * ``journal.npz``: every scored vector (physical units) and its score, and the
   run's identity (optimiser, seed, sizes, objective); ``--resume`` replays it;
@@ -39,6 +40,7 @@ class MatchResult:
     wall_time_s: float
     history: list = field(default_factory=list)
     out: Path | None = None
+    best_components: object = None  # the objective's score components of x, where the caller asked for them
 
 
 class _Progress:
@@ -83,10 +85,11 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
             "lower": space.lower.tolist(), "upper": space.upper.tolist(), **(identity or {})}
     journal = Journal.open(out, meta, space.size, resume)
     history: list = []
-    best = {"x": None, "f": np.inf, "written": None}  # written: the best score the best files hold
+    best = {"x": None, "f": np.inf}
     start_time = time.perf_counter()
     computed = {"n": 0}
     bar = _Progress(generations, progress, f"{optimizer} ({space.size} parameters)")
+    checkpoints = _Checkpointer(out, journal, space, write_best)
 
     def evaluate(U):
         X = space.from_unit(U)
@@ -106,8 +109,7 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
         mean = float(np.mean(scores)) if len(scores) else float("nan")
         history.append({"generation": generation, "evaluations": len(journal), "best": best["f"], "mean": mean,
                         "wall_s": wall})
-        journal.save()
-        _write_checkpoint(out, history, space, best, write_best)
+        checkpoints.submit(history, best)
         bar.update(generation, best["f"], mean, computed["n"] / wall if wall > 0 else 0.0)
 
     try:
@@ -115,10 +117,11 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
                            on_generation)
     finally:
         bar.close()
+        checkpoints.close()
         journal.save()
     wall = time.perf_counter() - start_time
     result = MatchResult(best["x"], best["f"], len(journal), journal.replayed, len(history), wall, history, out)
-    _write_checkpoint(out, history, space, best, write_best)
+    checkpoints.write(history, best)
     run = {**meta, "evaluator": getattr(evaluator, "description", type(evaluator).__name__),
            "evaluations": result.n_evaluations, "replayed_from_checkpoint": result.n_replayed,
            "generations_run": result.generations, "best_score": result.score, "wall_time_s": wall,
@@ -128,16 +131,56 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
     return result
 
 
-def _write_checkpoint(out: Path, history, space, best, write_best) -> None:
-    lines = ["generation,evaluations,best,mean,wall_s"] + [
-        f"{h['generation']},{h['evaluations']},{h['best']!r},{h['mean']!r},{h['wall_s']:.4f}" for h in history]
-    atomic_write_text(out / "history.csv", "\n".join(lines) + "\n")
-    if best["x"] is not None and best["written"] != best["f"]:  # rewritten only when the best changed
-        atomic_write_text(out / "best.json", json.dumps({"score": best["f"], "parameters": space.as_dict(best["x"])},
-                                                        indent=2))
-        if write_best is not None:
-            write_best(best["x"], out)
-        best["written"] = best["f"]
+class _Checkpointer:
+    """Writes a generation's checkpoint in a background thread while the next generation is
+    scored (the workers would otherwise wait for it: about 5 ms per generation here).
+
+    At most one write is in flight and each starts after the previous one finished, so the
+    files always hold whole generations: each is replaced atomically, the journal first (a run
+    killed between two files has a journal one generation ahead of its history, and resume
+    goes by the journal). The best files are rewritten only when the best score changed. A
+    failed write is raised at the next generation."""
+
+    def __init__(self, out: Path, journal: Journal, space, write_best):
+        from concurrent.futures import ThreadPoolExecutor
+
+        self.out, self.journal, self.space, self.write_best = out, journal, space, write_best
+        self._thread = ThreadPoolExecutor(1, thread_name_prefix="checkpoint")
+        self._pending = None
+        self._written = None  # the best score the best files hold
+
+    def submit(self, history, best) -> None:
+        self.wait()
+        x, f = self.journal.x, self.journal.f  # a snapshot: record() replaces them, never edits them
+        self._pending = self._thread.submit(self._write_all, x, f, list(history), dict(best))
+
+    def wait(self) -> None:
+        if self._pending is not None:
+            pending, self._pending = self._pending, None
+            pending.result()
+
+    def close(self) -> None:
+        try:
+            self.wait()
+        finally:
+            self._thread.shutdown()
+
+    def _write_all(self, x, f, history, best) -> None:
+        self.journal.save(x, f)
+        self.write(history, best)
+
+    def write(self, history, best) -> None:
+        """history.csv, and best.json plus the objective's best file if the best changed."""
+        lines = ["generation,evaluations,best,mean,wall_s"] + [
+            f"{h['generation']},{h['evaluations']},{h['best']!r},{h['mean']!r},{h['wall_s']:.4f}" for h in history]
+        atomic_write_text(self.out / "history.csv", "\n".join(lines) + "\n")
+        if best["x"] is None or best["f"] == self._written:
+            return
+        atomic_write_text(self.out / "best.json", json.dumps({"score": best["f"],
+                                                              "parameters": self.space.as_dict(best["x"])}, indent=2))
+        if self.write_best is not None:
+            self.write_best(best["x"], self.out)
+        self._written = best["f"]
 
 
 def _versions() -> dict:

@@ -64,16 +64,22 @@ def get_value(params: VaultParameters, name: str) -> float:
     return float(getattr(getattr(params, section), key))
 
 
+def repaired(params: VaultParameters, values: dict) -> dict:
+    """Dotted-name ``values`` (floats) with μ_s raised to μ_k where it is below (static friction
+    is never below kinetic); a μ the values do not name comes from ``params``."""
+    values = {name: float(v) for name, v in values.items()}
+    if "two_state.mu_k" in values or "two_state.mu_s" in values:
+        mu_k = values.get("two_state.mu_k", params.two_state.mu_k)
+        values["two_state.mu_s"] = max(values.get("two_state.mu_s", params.two_state.mu_s), mu_k)
+    return values
+
+
 def with_values(params: VaultParameters, values: dict) -> VaultParameters:
     """``params`` with dotted-name values replaced (μ_s repaired to at least μ_k)."""
     sections: dict = {}
-    for name, v in values.items():
+    for name, v in repaired(params, values).items():
         section, key = name.split(".")
-        sections.setdefault(section, {})[key] = float(v)
-    if "two_state" in sections or "two_state.mu_k" in values:
-        ts = {**params.two_state.model_dump(), **sections.get("two_state", {})}
-        ts["mu_s"] = max(ts["mu_s"], ts["mu_k"])
-        sections["two_state"] = ts
+        sections.setdefault(section, {})[key] = v
     update = {s: getattr(params, s).model_copy(update=v) for s, v in sections.items()}
     return params.model_copy(update=update)
 
@@ -99,13 +105,17 @@ class VaultProblem:
     setup: object
     base: VaultParameters
     entries: dict = field(default_factory=dict)  # name -> [(table, flat index, base entry)]
+    base_values: dict = field(default_factory=dict)  # name -> its value in ``base``
 
     @classmethod
     def build(cls, trial, base: VaultParameters, names) -> VaultProblem:
         setup = setup_vault(trial, base)
         problem = cls(trial, setup, base)
+        if "two_state.mu_k" in names and "two_state.mu_s" not in names:
+            names = (*names, "two_state.mu_s")  # the μ_s repair can move it: patch it too
         for name in names:
             problem.entries[name] = problem._owned_entries(name)
+            problem.base_values[name] = get_value(base, name)
         return problem
 
     def _owned_entries(self, name: str) -> list:
@@ -128,15 +138,16 @@ class VaultProblem:
 
     def patched_setup(self, values: dict):
         """The setup with the model tables rescaled to ``values`` (dotted names)."""
-        values = with_values(self.base, values)
+        values = repaired(self.base, values)
         tables = {}
         for name, owned in self.entries.items():
-            v, v0 = get_value(values, name), get_value(self.base, name)
+            v0 = self.base_values[name]
+            v = values.get(name, v0)
             for table, k, entry in owned:
                 if table not in tables:
                     tables[table] = getattr(self.setup.model, table).copy()
                 tables[table].ravel()[k] = v if entry == v0 else entry * (v / v0)  # exact where stored as is
-        return replace(self.setup, model=self.setup.model._replace(**tables), params=values)
+        return replace(self.setup, model=self.setup.model._replace(**tables), params=with_values(self.base, values))
 
 
 @dataclass
@@ -185,6 +196,10 @@ class VaultObjective:
 
     def __call__(self, x) -> float:
         return float(np.mean([c["overall"] for c in self.components(x)]))
+
+    def warm_up(self) -> None:
+        """Build the compiled models and load the kernels (one evaluation of the start vector)."""
+        self(self.space.start)
 
     def parameters(self, x) -> VaultParameters:
         return with_values(self.base, self.space.as_dict(x))
