@@ -12,8 +12,6 @@ ever formed.
 
 from __future__ import annotations
 
-import numpy as np
-
 from handspring.engine.data import (
     CR_COLUMNS,
     CR_HX,
@@ -68,6 +66,7 @@ from handspring.engine.model import (
     JOINT_PRISMATIC,
 )
 from handspring.engine.ppoly import ppoly_eval3
+from handspring.engine.trig import sin_cos
 
 STATUS_OK = 0
 STATUS_DRIVER_RANGE = 1  # a time-driven coordinate was asked outside its data
@@ -173,8 +172,9 @@ def frame_kinematics(model, data, ncol):
             fr[k, FR_COS] = c_p
             fr[k, FR_SIN] = s_p
         else:
-            fr[k, FR_COS] = np.cos(ang)
-            fr[k, FR_SIN] = np.sin(ang)
+            s_k, c_k = sin_cos(ang)
+            fr[k, FR_COS] = c_k
+            fr[k, FR_SIN] = s_k
         fr[k, FR_X] = px + dx
         fr[k, FR_Y] = py + dy
         fr[k, FR_OMEGA] = om
