@@ -4,8 +4,8 @@ The C library's ``sincos`` was a fifth of the vault kernel's time (9 revolute
 frames per right-hand side, docs/performance.md "Session 5"). Written out
 here, the same method (fdlibm's: reduction by multiples of π/2 in two
 Cody–Waite steps, then its degree-13 and degree-14 polynomials on
-[-π/4, π/4]) compiles into the caller, with no call and no branch on the
-quadrant, so the processor overlaps the polynomials of successive frames.
+[-π/4, π/4]) compiles into the caller, with no call, so the processor
+overlaps the polynomials of successive frames.
 Within 2 ulp of the C library for |x| <= ``REDUCTION_LIMIT`` (tested); larger
 angles fall back to it.
 """
