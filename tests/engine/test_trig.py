@@ -6,17 +6,21 @@ import math
 
 import numpy as np
 import pytest
-from numba import njit
 
+from handspring.engine.jit import kernel
 from handspring.engine.trig import REDUCTION_LIMIT, sin_cos
 
 
-@njit(cache=False)
-def _many(x):
-    s = np.empty_like(x)
-    c = np.empty_like(x)
+@kernel
+def _fill(x, s, c):
     for i in range(x.shape[0]):
         s[i], c[i] = sin_cos(x[i])
+
+
+def _many(x):
+    """sin_cos over an array, compiled with the kernels' own options (FMA contraction included)."""
+    s, c = np.empty_like(x), np.empty_like(x)
+    _fill(x, s, c)
     return s, c
 
 

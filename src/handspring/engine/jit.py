@@ -19,7 +19,7 @@ from numba import njit
 
 from handspring.cachedir import cache_root
 
-KERNEL_OPTIONS = {"cache": True, "_nrt": False, "error_model": "numpy"}
+KERNEL_OPTIONS = {"cache": True, "_nrt": False, "error_model": "numpy", "fastmath": {"contract"}}
 KERNEL_PACKAGES = ("engine", "forces", "integrate", "actuators")
 
 
