@@ -153,8 +153,10 @@ def test_bad_input_stops_before_work(tmp_path, args, message):
     assert not (tmp_path / "o" / "journal.npz").exists()
 
 
-def test_trial_the_model_cannot_simulate_is_refused_before_work(tmp_path):
-    """Kinematics that end 100 ms after the start, before any take-off: refused up front."""
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_trial_the_model_cannot_simulate_is_refused_before_work(tmp_path, workers):
+    """Kinematics that end 100 ms after the start, before any take-off: refused up front, also
+    when a worker process checks the start parameters (--workers 2)."""
     trial = load_vault_trial(resolve_trial("demo:vault-L1"))
     keep = np.asarray(trial.time) <= trial.initial.time + 0.1
     short = trial.model_copy(update={
@@ -163,7 +165,7 @@ def test_trial_the_model_cannot_simulate_is_refused_before_work(tmp_path):
         "measured_histories": {k: np.asarray(v)[keep] for k, v in trial.measured_histories.items()}})
     path = save_vault_trial(short, tmp_path / "short.toml")
     res = runner.invoke(app, ["match", "vault", "--trial", str(path), "--generations", "2", "--population", "4",
-                              "--no-progress", "--out", str(tmp_path / "o")])
+                              "--no-progress", "--workers", workers, "--out", str(tmp_path / "o")])
     assert res.exit_code == 2, res.output
     assert "cannot simulate this trial" in res.output and "short.toml" in res.output
     assert not (tmp_path / "o" / "journal.npz").exists()
