@@ -132,6 +132,20 @@ def solve_accelerations(model, data, mode):
     return STATUS_OK
 
 
+@kernel
+def forward_kinematics(model, data, t, y):
+    """The kinematic stages only at (t, y): state, drivers, frame kinematics over the free
+    columns and contact kinematics; no forces, no accelerations of the free coordinates
+    (output samples that a score reads, initial-state solvers). Returns a status code."""
+    load_state(model, data, y)
+    status = evaluate_drivers(model, data, t)
+    if status != STATUS_OK:
+        return status
+    frame_kinematics(model, data, model.n_free)
+    contact_kinematics(model, data)
+    return STATUS_OK
+
+
 @kernel(inline=True)
 def forward(model, data, t, y, mode):
     """All stages at (t, y, mode); returns a status code (0 = OK)."""

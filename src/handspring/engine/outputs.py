@@ -36,28 +36,14 @@ from handspring.engine.data import (
     GEN_QDD,
     GEN_QFRC_TOTAL,
 )
-from handspring.engine.forward import collect_forces, forward, load_state, mass_matrix_and_forcing
+from handspring.engine.forward import collect_forces, forward, forward_kinematics, mass_matrix_and_forcing
 from handspring.engine.jit import copy_into, kernel
-from handspring.engine.kinematics import STATUS_OK, evaluate_drivers, frame_kinematics, group_momentum
+from handspring.engine.kinematics import frame_kinematics, group_momentum
 from handspring.engine.loads import joint_reactions
-from handspring.forces.contact import contact_kinematics
 
 OUTPUT_KINEMATICS = 0
 OUTPUT_DYNAMICS = 1
 OUTPUT_LOADS = 2
-
-
-@kernel
-def sample_kinematics(model, data, t, y):
-    """Positions and velocities only (no forces, no accelerations of the free
-    coordinates) at (t, y); returns a status code (0 = OK)."""
-    load_state(model, data, y)
-    status = evaluate_drivers(model, data, t)
-    if status != STATUS_OK:
-        return status
-    frame_kinematics(model, data, model.n_free)
-    contact_kinematics(model, data)
-    return STATUS_OK
 
 
 @kernel
@@ -81,7 +67,7 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
     nf = model.n_frame
     for s in range(n_valid):
         if level == OUTPUT_KINEMATICS:
-            status = sample_kinematics(model, data, t[s], y[s])
+            status = forward_kinematics(model, data, t[s], y[s])
         else:
             status = forward(model, data, t[s], y[s], mode[s])
         if status != 0:

@@ -39,11 +39,10 @@ from handspring.apparatus.landing_mat import (
     plate_forces,
 )
 from handspring.engine.data import ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_TORQUE, CT_GAP, CT_VT, make_data
-from handspring.engine.forward import load_state
-from handspring.engine.kinematics import evaluate_drivers, frame_kinematics, group_momentum
+from handspring.engine.forward import forward_kinematics
+from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import FRICTION_STATE_SLIDE, mode_size, state_size
 from handspring.errors import InputError
-from handspring.forces.contact import contact_kinematics
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
 from handspring.models.landing_gymnast import (
     ANGLE_MAP,
@@ -238,12 +237,10 @@ def touchdown_state(model, index, frames, params: LandingParameters, vault: str)
     y[n + col[f"{ROOT}_x"]] = d * ic.horizontal_velocity - vx
     y[n + col[f"{ROOT}_y"]] = -ic.vertical_velocity - vy
     landing_kinematics(model, data, y)
-    contact_kinematics(model, data)
     gaps = data.contact[:, CT_GAP].copy()
     first = int(np.argmin(gaps))
     y[col[f"{ROOT}_y"]] -= gaps[first] + TOUCHDOWN_PENETRATION
     landing_kinematics(model, data, y)
-    contact_kinematics(model, data)
     mode0 = np.zeros(mode_size(model), np.int64)
     mode0[first] = 1
     nc, nr = model.n_contact, model.n_friction
@@ -255,11 +252,10 @@ def touchdown_state(model, index, frames, params: LandingParameters, vault: str)
 
 
 def landing_kinematics(model, data, y):
-    """Positions, velocities and Jacobians of every frame at state ``y`` (drivers at t = 0:
-    the landing model's only driven coordinates are the constant bone welds)."""
-    load_state(model, data, y)
-    evaluate_drivers(model, data, 0.0)
-    frame_kinematics(model, data, model.n_free)
+    """Positions, velocities and Jacobians of every frame, and the contact kinematics, at state
+    ``y`` (drivers at t = 0: the landing model's only driven coordinates are the constant bone
+    welds, so no driver can be out of range)."""
+    forward_kinematics(model, data, 0.0, y)
 
 
 def initial_contractile_angles(model, index, y, params: LandingParameters, t0: float = 0.0) -> np.ndarray:

@@ -16,8 +16,8 @@ import numpy as np
 
 from handspring.apparatus.vault_table import TABLE_COORDINATE, add_vault_table
 from handspring.engine.data import CT_GAP, FR_ANGLE, FR_OMEGA, make_data
-from handspring.engine.forward import load_state
-from handspring.engine.kinematics import evaluate_drivers, frame_kinematics, group_momentum
+from handspring.engine.forward import forward_kinematics
+from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import (
     FRICTION_STATE_FLIGHT,
     FRICTION_STATE_SLIDE,
@@ -26,7 +26,6 @@ from handspring.engine.model import (
 )
 from handspring.engine.ppoly import ppoly_eval3
 from handspring.errors import InputError, SimulationError
-from handspring.forces.contact import contact_kinematics
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
 from handspring.models.stick_figure import stick_columns
 from handspring.models.vault_gymnast import (
@@ -166,11 +165,9 @@ def setup_vault(trial, params: VaultParameters, smoothing_deg: float | None = DE
 
 
 def kinematics_at(model, data, t, y):
-    """Positions, velocities and Jacobians of every frame at (t, y)."""
-    load_state(model, data, y)
-    if evaluate_drivers(model, data, t) != 0:
+    """Positions, velocities and Jacobians of every frame, and the contact kinematics, at (t, y)."""
+    if forward_kinematics(model, data, t, y) != 0:
         raise InputError("trial", "initial.time", f"{t} s is outside the joint-angle data")
-    frame_kinematics(model, data, model.n_free)
 
 
 def initial_state(model, index, frames, trial, joints0: dict | None = None) -> np.ndarray:
@@ -192,7 +189,6 @@ def initial_state(model, index, frames, trial, joints0: dict | None = None) -> n
     solve_trunk_angle(model, index, data, ini.time, y, ini.trunk_angle, ini.trunk_angular_velocity)
     solve_com(model, index, frames, data, ini.time, y, ini.com_position, ini.com_velocity)
     kinematics_at(model, data, ini.time, y)
-    contact_kinematics(model, data)
     gaps = data.contact[:, CT_GAP]
     if np.any(gaps <= 0):
         bad = index.contacts[int(np.argmin(gaps))]
