@@ -140,7 +140,9 @@ def integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max
                                          event_tol, ytmp, ftmp, counters)
         if first < 0:
             out_i = emit_outputs(method, t_out, y_out, mode_out, out_i, t, t + h, y, y_new, K, h, mode, ytmp)
-            t += h
+            # a step cut to reach t_end ends exactly there: t + (t_end - t) may fall an ulp short,
+            # and the next "step" would be a rounding remainder below MIN_STEP (a false collapse)
+            t = t_end if h >= t_end - t else t + h
             copy_into(y, y_new)
             copy_into(K[0], K[6])
             copy_into(g_prev, g_new)
