@@ -184,7 +184,7 @@ def fixed_steps(oscillator, n, t_end):
     est = 0.0
     for k in range(n):
         assert dp5_step(model, data, k * h, y, h, mode, K, y_new, ytmp) == 0
-        est = max(est, dp5_error_norm(K, h, y, y_new, 0.0, 1.0))  # rtol 0, atol 1: the raw estimate
+        est = max(est, dp5_error_norm(K, h, y, y_new, 0.0, 1.0, ytmp))  # rtol 0, atol 1: the raw estimate
         y[:] = y_new
         K[0, :] = K[6]  # FSAL, as the compiled loop does
     return y, est

@@ -17,43 +17,56 @@ SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 ERROR_EXPONENT = -1.0 / 5.0  # -1 / (error order + 1)
+if DP5_B[1] != 0.0 or DP5_E[1] != 0.0:  # the stage sums below skip these weights
+    raise ValueError("DP5 tableau: the second stage's weights must be zero")
+
+
+@kernel(inline=True)
+def _axpy(a, x, out):
+    """out += a·x over 1-D arrays (a contiguous loop the compiler vectorises)."""
+    for i in range(out.shape[0]):
+        out[i] += a * x[i]
 
 
 @kernel
 def dp5_step(model, data, t, y, h, mode, K, y_new, ytmp):
     """One step of size h from (t, y) with K[0] = f(t, y) already set.
 
-    Fills K[1:7] and y_new; returns the first non-zero RHS status.
+    Fills K[1:7] and y_new; returns the first non-zero RHS status. The stage
+    sums run stage by stage over the whole state (y + Σ_j (h·a_sj)·K_j), not
+    state by state over the stages, so each is a contiguous, vectorised loop.
     """
     n = y.shape[0]
     for s in range(1, 6):
+        a0 = h * DP5_A[s, 0]
         for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += DP5_A[s, j] * K[j, i]
-            ytmp[i] = y[i] + h * acc
+            ytmp[i] = y[i] + a0 * K[0, i]
+        for j in range(1, s):
+            _axpy(h * DP5_A[s, j], K[j], ytmp)
         status = rhs(model, data, t + DP5_C[s] * h, ytmp, mode, K[s])
         if status != 0:
             return status
+    b0 = h * DP5_B[0]
     for i in range(n):
-        acc = 0.0
-        for j in range(6):
-            acc += DP5_B[j] * K[j, i]
-        y_new[i] = y[i] + h * acc
+        y_new[i] = y[i] + b0 * K[0, i]
+    for j in range(2, 6):  # DP5_B[1] = 0
+        _axpy(h * DP5_B[j], K[j], y_new)
     return rhs(model, data, t + h, y_new, mode, K[6])
 
 
 @kernel
-def dp5_error_norm(K, h, y, y_new, rtol, atol):
-    """RMS of the embedded error estimate relative to the tolerance scale."""
+def dp5_error_norm(K, h, y, y_new, rtol, atol, err):
+    """RMS of the embedded error estimate h·Kᵀe relative to the tolerance scale
+    (``err``: scratch of length n for the estimate)."""
     n = y.shape[0]
+    e0 = h * DP5_E[0]
+    for i in range(n):
+        err[i] = e0 * K[0, i]
+    for j in range(2, 7):  # DP5_E[1] = 0
+        _axpy(h * DP5_E[j], K[j], err)
     total = 0.0
     for i in range(n):
-        e = 0.0
-        for j in range(7):
-            e += DP5_E[j] * K[j, i]
-        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-        r = h * e / scale
+        r = err[i] / (atol + rtol * max(abs(y[i]), abs(y_new[i])))
         total += r * r
     return np.sqrt(total / n)
 

@@ -37,7 +37,7 @@ def take_step(method, model, data, t, y, h, mode, K, y_new, ytmp, work, mats, pi
         status = dp5_step(model, data, t, y, h, mode, K, y_new, ytmp)
         if status != 0:
             return status, 0.0, 6
-        return 0, dp5_error_norm(K, h, y, y_new, rtol, atol), 6
+        return 0, dp5_error_norm(K, h, y, y_new, rtol, atol, ytmp), 6
     status = rosw_step(model, data, t, y, h, mode, K[0], mats[0], work[0], mats[1], piv, K[1:5], y_new, work[1],
                        ytmp, work[2])
     if status != 0:
