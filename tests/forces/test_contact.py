@@ -65,9 +65,8 @@ def cross2(r, f):
 
 
 def law(K, D, d, v):
-    """R_n = max(0, -K d - D v |d|) for d < 0, else 0 (hand formula)."""
-    if d >= 0.0:
-        return 0.0
+    """R_n = max(0, -K d - D v |d|) of an active contact (hand formula); above the surface
+    (d > 0) it is zero unless the point approaches faster than K/D (200 m/s here)."""
     return max(0.0, -K * d - D * v * abs(d))
 
 
@@ -430,3 +429,25 @@ def test_linear_contact_law():
         assert data.contact[0, CT_FN] == pytest.approx(max(0.0, -61080.0 * d - 350.0 * v), rel=1e-12, abs=1e-12)
     with pytest.raises(InputError, match="law"):
         build("hertz")
+
+
+@pytest.mark.parametrize("law_name", ["linear", "displacement-damped"])
+def test_active_contact_law_holds_at_the_located_onset(law_name):
+    """An active contact applies its law whatever the sign of d: the onset event is located to
+    within the event tolerance of d = 0, possibly a nanometre short of the surface. The linear law's
+    force has then already jumped to -D·v (the right-hand limit at impact), so the first step after
+    the switch does not straddle the jump (measured when it did: 9 and 10 rejected steps in a row
+    after each mat contact onset of a landing). For the displacement-damped law the force vanishes
+    at d = 0 either way; an inactive contact stays at zero."""
+    spec = ModelSpec(gravity=(0.0, 0.0))
+    spec.add(Body("slider"), Body("foot", mass=1.0, inertia=0.01), Prismatic("x", "world", "slider"),
+             Prismatic("y", "slider", "foot", axis=(0, 1)),
+             PointContact("heel", "foot", (0, 0), "world", stiffness=61080.0, damping=350.0, law=law_name))
+    model = compile_model(spec)[0]
+    data = make_data(model)
+    for d in (1e-9, 0.0, -1e-9):
+        forward(model, data, 0.0, np.array([0.0, d, 0.0, -2.0]), np.array([1]))
+        expected = -61080.0 * d + (700.0 if law_name == "linear" else -350.0 * -2.0 * abs(d))
+        assert data.contact[0, CT_FN] == pytest.approx(max(0.0, expected), rel=1e-12, abs=1e-12)
+        forward(model, data, 0.0, np.array([0.0, d, 0.0, -2.0]), np.array([0]))
+        assert data.contact[0, CT_FN] == 0.0

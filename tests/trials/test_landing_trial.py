@@ -43,17 +43,19 @@ def test_demo_sampling_matches_the_paper_lab(demo):
 
 
 def test_generator_reproduces_the_bundled_files(tmp_path, demo):
-    """Same seed, same files, to 1e-6 relative or 1e-5 absolute (N, rad; forces peak near 10⁴ N): the
-    truth is integrated at rtol 1e-9, so a change of summation order or of a solver's iteration count in
-    the engine (or other CPU instructions) moves the last digits, not more. (Measured: the inline sine
-    and cosine of session 5, within 2 ulp of the C library's, moved the forces by up to 1.9e-7
-    relative.)"""
+    """Same seed, same files, to 1e-6 relative or 1e-6 of the series' peak absolute (N, rad; forces
+    peak near 10⁴ N): the truth is integrated at rtol 1e-9, so a change of summation order, of a
+    solver's iteration count or of the step sequence in the engine (or other CPU instructions) moves
+    the samples by the integration error, not more. (Measured: the inline sine and cosine of session 5,
+    within 2 ulp of the C library's, moved the forces by up to 1.9e-7 relative; session 6's contact
+    onset (the linear law's force present at the located onset, fewer rejected steps) moved them by
+    up to 1.0e-4 N, 1.9e-7 of the horizontal force's peak.)"""
     for path in demo_landing.generate(tmp_path):
         fresh, bundled = load_landing_trial(path), demo[load_landing_trial(path).name]
         assert (fresh.vault, fresh.origin, fresh.description) == (bundled.vault, bundled.origin, bundled.description)
         for a, b in ((fresh.vgrf, bundled.vgrf), (fresh.hgrf, bundled.hgrf), *((fresh.angles[k], bundled.angles[k])
                                                                                  for k in fresh.angles)):
-            np.testing.assert_allclose(a, b, rtol=1e-6, atol=1e-5)
+            np.testing.assert_allclose(a, b, rtol=1e-6, atol=1e-6 * np.abs(b).max())
 
 
 def test_round_trip(tmp_path, demo):

@@ -10,7 +10,8 @@ and v_t the tangential relative velocity. The normal force on the point
     R_n = max(0, -K·d - D·v·|d|)   while the contact is active, else 0
 
 (law "displacement-damped"), or R_n = max(0, -K·d - D·v) (law "linear", a
-unilateral linear spring-damper such as a landing-mat layer)
+unilateral linear spring-damper such as a landing-mat layer, whose force
+jumps to -D·v at impact)
 acts along +n on the point and along -n on the surface body. Whether a
 contact is active is part of the hybrid mode (switched by the gap events), so
 the force law is smooth within every integration segment.
@@ -95,10 +96,16 @@ def contact_kinematics(model, data):
 
 @kernel(inline=True)
 def normal_force(model, data, i):
-    """R_n of contact i (N, >= 0) assuming it is active."""
+    """R_n of contact i (N, >= 0) assuming it is active.
+
+    The law holds whatever the sign of d: an active contact is one whose gap
+    event has fired, located to within the event tolerance of d = 0. For the
+    linear law the force jumps at impact (to -D·v), and it must already have
+    jumped at the located onset, which may sit a nanometre short of the
+    surface: the first stage after the switch is then f(t0+) and the step
+    goes on smoothly, instead of being rejected over and over on an error
+    that shrinks only in proportion to h."""
     d = data.contact[i, CT_GAP]
-    if d >= 0.0:
-        return 0.0
     damping = model.contact_f[i, CONTACT_DAMPING] * data.contact[i, CT_VN]
     if model.contact_i[i, CONTACT_LAW] != CONTACT_LAW_LINEAR:
         damping *= abs(d)
