@@ -21,6 +21,7 @@ from handspring.actuators.series_elastic import (
     NO_BRANCH,
     PLATEAU_SLOPE_FRACTION,
     contractile_velocity,
+    contractile_velocity_at,
     plateau,
     stable_torque,
     stable_velocity_factor,
@@ -267,6 +268,48 @@ def test_contractile_velocity_does_not_depend_on_guess(row):
                 if ws[0] > gen.floor:
                     delivered = np.array([capacity * gen.f_tilde(w)[0] for w in ws])
                     np.testing.assert_allclose(delivered, torque, rtol=1e-8)
+
+
+@pytest.mark.parametrize("row", ROWS, ids=ROW_IDS)
+def test_remembered_solve_stays_on_the_root(row):
+    """The engine seeds each solve with what the previous one found: ω, the ratio F̃(ω) solved
+    for and dF̃/dω there, so the first Newton step needs no evaluation. Over 3000 successive
+    solves, torque sweeping 0 → 1.15 × the CE's capacity → 0 in small steps (as between
+    integrator stages), each seeded only by the one before: every answer solves the SEC equation
+    to 1e-8 relative (or is the floor, where the CE cannot hold the torque) and equals an unseeded
+    solve to 1e-8·(1 + |ω|) °/s; also over 40 000 creeping steps each below the Newton tolerance,
+    so the remembered values' residuals do not accumulate. What is
+    handed on is F̃ at the answer (the ratio solved for, or F̃ evaluated there at the floor) and a
+    negative slope; for no torque (ω_max, not a root) slope 0: nothing remembered."""
+    gen = GENERATORS[row]
+    a, theta = 0.6, gen.p[TG_THETA_OPT] + 10.0
+    capacity = a * torque_angle(theta, gen.p)
+    top = 1.15 * capacity * gen.f_tilde(gen.floor)[0]
+    torques = top * np.sin(np.linspace(0.0, np.pi, 3000)) ** 2
+    w, f, df = 0.0, 0.0, 0.0
+    for torque in torques:
+        w, f, df = contractile_velocity_at(torque, a, theta, gen.p, gen.w_peak, gen.f_peak, gen.slope, gen.floor,
+                                           w, f, df)
+        fresh = gen.solve(torque, a, theta, 0.0)
+        assert abs(w - fresh) <= 1e-8 * (1.0 + abs(fresh)), torque
+        if torque == 0.0:
+            assert df == 0.0
+            continue
+        assert df < 0.0 and f == pytest.approx(gen.f_tilde(w)[0], rel=1e-8)
+        if w == gen.floor:
+            assert capacity * f <= torque * (1 + 1e-12)
+            continue
+        assert capacity * gen.f_tilde(w)[0] == pytest.approx(torque, rel=1e-8)
+        assert f == pytest.approx(torque / capacity, rel=1e-15)
+    # creep: 40 000 steps of 5e-7 of the capacity, each moving ω by less than the Newton tolerance,
+    # so a step taken from memory alone would end every search and the extrapolation would drift
+    w, f, df = 0.0, 0.0, 0.0
+    for k, torque in enumerate(np.linspace(0.3, 0.32, 40_001) * capacity * gen.f_tilde(0.0)[0]):
+        w, f, df = contractile_velocity_at(torque, a, theta, gen.p, gen.w_peak, gen.f_peak, gen.slope, gen.floor,
+                                           w, f, df)
+        if k % 10_000 == 0:
+            fresh = gen.solve(torque, a, theta, 0.0)
+            assert abs(w - fresh) <= 1e-8 * (1.0 + abs(fresh)), k
 
 
 def test_newton_two_cycle_regression():

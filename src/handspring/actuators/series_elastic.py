@@ -96,19 +96,34 @@ def contractile_velocity(torque, activation, theta_ce, p, omega_peak, slope, ome
     only seeds Newton's method; the answer does not depend on it.
     """
     f_peak = velocity_factor(omega_peak, p)[0] if omega_peak > NO_BRANCH else 0.0
-    return contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess)
+    return contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess,
+                                   0.0, 0.0)[0]
 
 
 @kernel
-def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess):
+def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess,
+                            guess_f, guess_df):
     """:func:`contractile_velocity` with F(ω_peak) given (the engine stores it: it is
-    constant per generator, and this runs for every generator in every RHS)."""
+    constant per generator, and this runs for every generator in every RHS), and
+    with what the previous solve learnt: F̃ = ``guess_f`` and dF̃/dω = ``guess_df``
+    at ω = ``guess`` (``guess_df`` = 0: unknown, F̃ is evaluated there).
+
+    F̃ depends on ω alone, so the previous solve's ratio *is* F̃ at its answer,
+    and the first Newton step needs no evaluation: one F̃ fewer per solve. That
+    step cannot end the search (only a step from a freshly evaluated F̃ does),
+    so the remembered value's small residual never accumulates from call to call.
+
+    Returns (ω, F̃, dF̃/dω) for the next call: the ratio solved for and the last
+    slope evaluated, or F̃ and its slope evaluated at ω when ω is the bracket's
+    lower end (the lengthening floor, or the plateau line's exact root), or
+    slope 0 (nothing known) for ω_max when there is no torque.
+    """
     w_max = p[TG_WMAX]
     if torque <= 0.0:
-        return w_max
+        return w_max, 0.0, 0.0
     capacity = activation * torque_angle(theta_ce, p)
     if capacity <= 1e-300:
-        return omega_floor
+        return omega_floor, 0.0, 0.0
     ratio = torque / capacity
     lo, hi = omega_floor, w_max
     if omega_peak > NO_BRANCH:
@@ -117,9 +132,11 @@ def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak,
         else:
             hi = omega_peak
             lo = max(omega_floor, omega_peak - (ratio - f_peak) / slope)
+    if guess_df < 0.0 and lo <= guess <= hi:
+        return _newton_bisect(ratio, lo, hi, guess, guess_f, guess_df, False, p, omega_peak, f_peak, slope)
     w = guess if lo <= guess <= hi else 0.5 * (lo + hi)  # also replaces a NaN left by a failed trial step
     f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
-    return _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope)
+    return _newton_bisect(ratio, lo, hi, w, f, df, True, p, omega_peak, f_peak, slope)
 
 
 NEWTON_STEP_TOL = 1e-5  # per (1 + |ω|): after a Newton step this small the error is of order its square
@@ -127,16 +144,18 @@ BISECTION_STEP_TOL = 1e-12  # per (1 + |ω|)
 
 
 @kernel
-def _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope):
+def _newton_bisect(ratio, lo, hi, w, f, df, fresh, p, omega_peak, f_peak, slope):
     """Root of F̃(ω) = ratio in [lo, hi] from ω = w, where (F̃, dF̃/dω) = (f, df),
-    or lo if F̃(lo) <= ratio (the CE at its lengthening floor).
+    or lo if F̃(lo) <= ratio (the CE at its lengthening floor). Returns (ω, F̃, dF̃/dω)
+    as :func:`contractile_velocity_at` does. ``fresh``: f was evaluated at w
+    (not remembered from the previous solve).
 
     Numerical Recipes' ``rtsafe``: a Newton step when it stays inside the
     bracket and at least halves the step before last, else bisection. F̃ has
     kinks (ω = 0, where the slope jumps by k, and ω_peak) on which plain
-    Newton can cycle. A Newton step below 1e-5·(1 + |ω|) that crosses no kink
-    ends the search: F̃ is smooth there, so the error left is of order
-    (curvature / slope)·step², below 1e-9·(1 + |ω|) for the published rows.
+    Newton can cycle. A Newton step below 1e-5·(1 + |ω|) from a fresh F̃ that
+    crosses no kink ends the search: F̃ is smooth there, so the error left is
+    of order (curvature / slope)·step², below 1e-9·(1 + |ω|) for the published rows.
 
     F̃(hi) <= ratio always (hi is ω_max or ω_peak); F̃(lo) is evaluated only
     when the iteration heads below lo: F̃ decreases strictly, so a root found
@@ -148,7 +167,7 @@ def _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope):
     g = f - ratio
     for _ in range(200):
         if g == 0.0:
-            return w
+            return w, ratio, df
         if g > 0.0:
             lo = w
             floor_checked = True  # F̃(lo) > ratio now holds
@@ -157,9 +176,9 @@ def _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope):
         outside = ((w - hi) * df - g) * ((w - lo) * df - g) > 0.0
         bisect = df >= 0.0 or outside or abs(2.0 * g) > abs(step_old * df)
         if bisect and not floor_checked:
-            f_lo, _ = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
+            f_lo, df_lo = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
             if f_lo <= ratio:
-                return lo
+                return lo, f_lo, df_lo
             floor_checked = True
         step_old = step
         if bisect:
@@ -168,15 +187,16 @@ def _newton_bisect(ratio, lo, hi, w, f, df, p, omega_peak, f_peak, slope):
         else:
             step = g / df
             w_next = w - step
-            if abs(step) <= NEWTON_STEP_TOL * (1.0 + abs(w_next)) and (w_next > 0.0) == (w > 0.0) \
+            if fresh and abs(step) <= NEWTON_STEP_TOL * (1.0 + abs(w_next)) and (w_next > 0.0) == (w > 0.0) \
                     and (w_next > omega_peak) == (w > omega_peak):
-                return w_next
+                return w_next, ratio, df
             w = w_next
         if abs(step) <= BISECTION_STEP_TOL * (1.0 + abs(w)):
-            return w
+            return w, ratio, df
         f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
+        fresh = True
         g = f - ratio
-    return w
+    return w, 0.0, 0.0
 
 
 def velocity_factor_array(omega, p) -> np.ndarray:

@@ -37,7 +37,8 @@ CR_COLUMNS = 4
  AB_D, AB_TAU, AB_AW, AB_AX, AB_AY) = range(17)
 AB_COLUMNS = 17
 # rows of Data.aux
-AUX_VALUE, AUX_RATE = 0, 1
+AUX_VALUE, AUX_RATE, AUX_SOLVED_RATIO, AUX_SOLVED_SLOPE = range(4)
+AUX_ROWS = 4
 # columns of Data.actuator
 ACTD_TORQUE, ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_OMEGA_EXTENSOR, ACTD_OMEGA_FLEXOR = range(5)
 
@@ -62,7 +63,9 @@ class Data(NamedTuple):
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
     #                      tangential position s = (P - O)·t along the surface (m)
     friction: np.ndarray  # (nr, 3) reference v_t (m/s), ΣR_n (N), holding force F_s (N)
-    aux: np.ndarray  # (2, n_aux) auxiliary states and their rates
+    aux: np.ndarray  # (4, n_aux) auxiliary states and their rates; for a series elastic generator's
+    #                  contractile angle also the torque ratio F̃ its last velocity solve found and
+    #                  dF̃/dω there (0: none yet), which seed the next solve
     actuator: np.ndarray  # (na, 5) net joint torque (N·m, positive extending, multiplier applied),
     #                       extensor and flexor torques (N·m, one generator, >= 0), extensor and
     #                       flexor contractile shortening velocities (°/s; series elastic only)
@@ -79,6 +82,6 @@ def make_data(model: Model) -> Data:
         lock=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
         aba=np.zeros((nf, AB_COLUMNS)), frame=frame,
         mats=np.zeros((1, nf, nf)),
-        contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((2, model.n_aux)),
+        contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((AUX_ROWS, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )

@@ -30,6 +30,8 @@ from handspring.engine.data import (
     ACTD_OMEGA_FLEXOR,
     ACTD_TORQUE,
     AUX_RATE,
+    AUX_SOLVED_RATIO,
+    AUX_SOLVED_SLOPE,
     AUX_VALUE,
     GEN_Q,
     GEN_QD,
@@ -64,7 +66,7 @@ DEG_TO_RAD = math.pi / 180.0
 @kernel
 def _series_elastic_torques(model, data, i, theta, a_e, a_f):
     """Extensor and flexor SEC torques (N·m, one generator each) of actuator i;
-    writes the contractile rates (rad/s) into ``data.aux``."""
+    writes the contractile rates (rad/s) and what seeds the next velocity solve into ``data.aux``."""
     p = model.actuator_f[i]
     adr = model.actuator_i[i, ACTUATOR_AUX_ADR]
     th = theta * DEG_TO_RAD
@@ -75,10 +77,19 @@ def _series_elastic_torques(model, data, i, theta, a_e, a_f):
     ext = p[ACT_EXTENSOR:ACT_EXTENSOR + 10]
     flex = p[ACT_FLEXOR:ACT_FLEXOR + 10]
     pe, pf = ACT_PLATEAU, ACT_PLATEAU + PLATEAU_COLUMNS  # extensor and flexor plateau columns
-    w_e = contractile_velocity_at(t_e, a_e, ce_e * RAD_TO_DEG, ext, p[pe + PLATEAU_PEAK], p[pe + PLATEAU_F_PEAK],
-                                  p[pe + PLATEAU_SLOPE], p[ACT_OMEGA_FLOOR], data.actuator[i, ACTD_OMEGA_EXTENSOR])
-    w_f = contractile_velocity_at(t_f, a_f, ce_f * RAD_TO_DEG, flex, p[pf + PLATEAU_PEAK], p[pf + PLATEAU_F_PEAK],
-                                  p[pf + PLATEAU_SLOPE], p[ACT_OMEGA_FLOOR + 1], data.actuator[i, ACTD_OMEGA_FLEXOR])
+    aux = data.aux
+    w_e, f_e, df_e = contractile_velocity_at(
+        t_e, a_e, ce_e * RAD_TO_DEG, ext, p[pe + PLATEAU_PEAK], p[pe + PLATEAU_F_PEAK], p[pe + PLATEAU_SLOPE],
+        p[ACT_OMEGA_FLOOR], data.actuator[i, ACTD_OMEGA_EXTENSOR], aux[AUX_SOLVED_RATIO, adr],
+        aux[AUX_SOLVED_SLOPE, adr])
+    w_f, f_f, df_f = contractile_velocity_at(
+        t_f, a_f, ce_f * RAD_TO_DEG, flex, p[pf + PLATEAU_PEAK], p[pf + PLATEAU_F_PEAK], p[pf + PLATEAU_SLOPE],
+        p[ACT_OMEGA_FLOOR + 1], data.actuator[i, ACTD_OMEGA_FLEXOR], aux[AUX_SOLVED_RATIO, adr + 1],
+        aux[AUX_SOLVED_SLOPE, adr + 1])
+    aux[AUX_SOLVED_RATIO, adr] = f_e
+    aux[AUX_SOLVED_SLOPE, adr] = df_e
+    aux[AUX_SOLVED_RATIO, adr + 1] = f_f
+    aux[AUX_SOLVED_SLOPE, adr + 1] = df_f
     data.actuator[i, ACTD_OMEGA_EXTENSOR] = w_e
     data.actuator[i, ACTD_OMEGA_FLEXOR] = w_f
     data.aux[AUX_RATE, adr] = w_e * DEG_TO_RAD  # the extensor shortens as θ_ce,e increases
