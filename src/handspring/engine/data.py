@@ -73,7 +73,7 @@ class Data(NamedTuple):
 
 
 def make_data(model: Model) -> Data:
-    """Allocate zeroed buffers sized for ``model``."""
+    """Allocate zeroed buffers sized for ``model`` (the state :func:`reset_data` restores)."""
     nf, nc, nr = model.n_frame, model.n_contact, model.n_friction
     frame = np.zeros((nf, FR_COLUMNS))
     frame[:, FR_COS] = 1.0
@@ -85,3 +85,11 @@ def make_data(model: Model) -> Data:
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((AUX_ROWS, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )
+
+
+def reset_data(data: Data) -> None:
+    """Return ``data`` to the state :func:`make_data` allocates (for buffers reused from run
+    to run: nothing of a previous run, such as the contractile-velocity seeds, may leak)."""
+    for array in data:
+        array.fill(0)
+    data.frame[:, FR_COS] = 1.0

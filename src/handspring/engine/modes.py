@@ -106,6 +106,25 @@ def event_values(model, data, mode, g):
         g[nc + nr + r] = gb
 
 
+@kernel
+def mode_consistent(model, data, mode):
+    """Whether ``mode`` agrees with the state ``data`` was last evaluated at (the start of a
+    run: events fire only on crossings, so an inconsistent start would never be corrected): no
+    inactive contact in penetration, no active one clear of its surface, and every sticking
+    two-state element held within μ_s ΣR_n. :func:`handspring.integrate.simulate.check_initial_mode`
+    names what is wrong."""
+    for i in range(model.n_contact):
+        gap = data.contact[i, CT_GAP]
+        if (mode[i] == 0 and gap < 0.0) or (mode[i] == 1 and gap > 0.0):
+            return False
+    for r in range(model.n_friction):
+        if model.friction_i[r, FRICTION_KIND] != FRICTION_TWO_STATE or mode[model.n_contact + r] != FRICTION_STATE_STICK:
+            continue
+        if abs(data.friction[r, FRI_HOLD]) > model.friction_f[r, FRICTION_MU_S] * data.friction[r, FRI_FN_SUM]:
+            return False
+    return True
+
+
 @kernel(inline=True)
 def friction_of_contact(model, i):
     for r in range(model.n_friction):

@@ -12,13 +12,14 @@ from __future__ import annotations
 
 from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs
 from handspring.engine.jit import copy_into, kernel
-from handspring.engine.modes import apply_event, event_values
+from handspring.engine.modes import apply_event, event_values, mode_consistent
 from handspring.integrate.events import locate_root
 from handspring.integrate.rk import initial_step
 from handspring.integrate.steppers import METHOD_DP5, dense_eval, new_step_factor, refresh_jacobian, take_step
 
 STATUS_MAX_STEPS = 10
 STATUS_STEP_COLLAPSE = 11
+STATUS_INCONSISTENT_START = 13  # the initial mode contradicts the initial state (modes.mode_consistent)
 END_TIME = 0
 END_TERMINAL_EVENT = 1
 MIN_STEP = 1e-12  # s
@@ -92,6 +93,8 @@ def integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max
     counters[2] += 1
     if status != 0:
         return status, END_TIME, t
+    if not mode_consistent(model, data, mode):
+        return STATUS_INCONSISTENT_START, END_TIME, t
     event_values(model, data, mode, g_prev)
     h = initial_step(model, data, t, y, K[0], mode, min(h_max, t_end - t), rtol, atol, ytmp, ftmp)
     counters[2] += 1

@@ -8,14 +8,16 @@ derived histories at the output samples in a second compiled pass.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
+import threading
 import time
 from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, make_data
+from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, make_data, reset_data
 from handspring.engine.forward import forward
 from handspring.engine.model import (
     FRICTION_KIND,
@@ -29,7 +31,7 @@ from handspring.engine.model import (
 from handspring.engine.modes import LOG_KIND_NAMES
 from handspring.engine.outputs import OUTPUT_DYNAMICS, OUTPUT_KINEMATICS, OUTPUT_LOADS, evaluate_samples
 from handspring.errors import InputError, SimulationError
-from handspring.integrate.hybrid import END_TERMINAL_EVENT, integrate_hybrid
+from handspring.integrate.hybrid import END_TERMINAL_EVENT, STATUS_INCONSISTENT_START, integrate_hybrid
 from handspring.integrate.steppers import METHOD_NAMES
 
 
@@ -87,6 +89,7 @@ _STATUS_TEXT = {
     10: "the step limit (max_steps = {max_steps}) was reached",
     11: "the step size collapsed below 1e-12 s",
     12: "more than max_switches = {max_switches} mode switches (chattering?)",
+    13: "the initial mode contradicts the initial state",
 }
 
 
@@ -136,49 +139,99 @@ def check_initial_mode(model: Model, data, t0: float, y0, mode0, index=None) -> 
                              f"stiction needs {abs(hold):.4g} N but mu_s * sum(R_n) = {limit:.4g} N")
 
 
+@functools.lru_cache(maxsize=64)
+def _validated(options: SimulationOptions) -> SimulationOptions:
+    """``options`` after :meth:`SimulationOptions.validate` (once per distinct set: a match
+    simulates thousands of times with the same one)."""
+    options.validate()
+    return options
+
+
+@functools.lru_cache(maxsize=64)
+def _output_times(t0: float, t_end: float, dt: float) -> np.ndarray:
+    """Default output samples t0 + k·dt up to t_end, shared between runs (the kernel only reads
+    them, and a run returns a copy; a read-only flag would make numba compile another signature)."""
+    return t0 + dt * np.arange(int(np.floor((t_end - t0) / dt + 1e-9)) + 1)
+
+
 def prepare_inputs(model: Model, y0, mode0, t0: float, t_end: float, options, t_out):
     """Validated options, initial state and mode, and the output times (shared
     by every backend)."""
-    options = options or SimulationOptions()
-    options.validate()
+    options = _validated(options or SimulationOptions())
     y0 = np.ascontiguousarray(y0, float)
     mode0 = np.ascontiguousarray(mode0, np.int64)
-    if y0.shape != (state_size(model),) or not np.all(np.isfinite(y0)):
+    if y0.shape != (state_size(model),) or not np.isfinite(y0).all():
         raise InputError("<initial state>", "y0", f"expected {state_size(model)} finite values")
     if mode0.shape != (mode_size(model),):
         raise InputError("<initial state>", "mode0", f"expected {mode_size(model)} values")
     if t_out is None:
-        t_out = t0 + options.output_dt * np.arange(int(np.floor((t_end - t0) / options.output_dt + 1e-9)) + 1)
+        return options, y0, mode0, _output_times(float(t0), float(t_end), float(options.output_dt))
     return options, y0, mode0, np.ascontiguousarray(t_out, float)
+
+
+class _Workspace:
+    """Every buffer of one run shape: the model's Data, the integrator's scratch, the output
+    samples and the switch log. Kept per thread and zeroed before each run, so a run sees
+    exactly what fresh buffers would give; allocating them afresh cost about 0.1 ms per run
+    (docs/performance.md), a few per cent of a simulation."""
+
+    def __init__(self, model: Model, n: int, n_mode: int, n_out: int, max_switches: int):
+        nev = model.n_contact + 2 * model.n_friction
+        self.data = make_data(model)
+        self.y_out = np.zeros((n_out, n))
+        self.mode_out = np.zeros((n_out, n_mode), np.int64)
+        self.log = (np.zeros(max_switches), np.zeros((max_switches, 4), np.int64), np.zeros(max_switches))
+        self.counters = np.zeros(6, np.int64)
+        self.final = (np.zeros(n), np.zeros(n_mode, np.int64))
+        self.scratch = (np.zeros((2, 7, n)), np.zeros((6, n)), np.zeros((4, n)), np.zeros((2, n, n)),
+                        np.zeros(n, np.int64), np.zeros((2, n_mode), np.int64), np.zeros((3, nev)))
+        self._integrator_arrays = (self.y_out, self.mode_out, *self.log, self.counters, *self.final, *self.scratch)
+
+    def reset(self) -> None:
+        reset_data(self.data)
+        for array in self._integrator_arrays:
+            array.fill(0)
+
+
+_WORKSPACES = threading.local()
+_MAX_WORKSPACES = 8  # run shapes kept per thread
+
+
+def _workspace(model: Model, n: int, n_mode: int, n_out: int, max_switches: int) -> _Workspace:
+    """This thread's zeroed workspace for the run shape (a new one the first time)."""
+    cache = getattr(_WORKSPACES, "cache", None)
+    if cache is None:
+        cache = _WORKSPACES.cache = {}
+    key = (model.n_frame, model.n_contact, model.n_friction, model.n_aux, model.n_actuator, n, n_mode, n_out,
+           max_switches)
+    ws = cache.get(key)
+    if ws is None:
+        if len(cache) >= _MAX_WORKSPACES:
+            cache.pop(next(iter(cache)))
+        ws = cache[key] = _Workspace(model, n, n_mode, n_out, max_switches)
+    else:
+        ws.reset()
+    return ws
 
 
 def run(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOptions | None = None,
         index=None, t_out=None) -> Trajectory:
     """Integrate the hybrid system from t0 until take-off or t_end (s)."""
     options, y0, mode0, t_out = prepare_inputs(model, y0, mode0, t0, t_end, options, t_out)
-    data = make_data(model)
-    check_initial_mode(model, data, t0, y0, mode0, index)
-    y_out = np.zeros((t_out.size, y0.size))
-    mode_out = np.zeros((t_out.size, mode0.size), np.int64)
-    log_t = np.zeros(options.max_switches)
-    log_i = np.zeros((options.max_switches, 4), np.int64)
-    log_v = np.zeros(options.max_switches)
-    counters = np.zeros(6, np.int64)
-    final_y = np.zeros_like(y0)
-    final_mode = np.zeros_like(mode0)
-    nev = model.n_contact + 2 * model.n_friction
-    n = y0.size
+    ws = _workspace(model, y0.size, mode0.size, t_out.size, options.max_switches)
+    data, (log_t, log_i, log_v), counters, (final_y, final_mode) = ws.data, ws.log, ws.counters, ws.final
     args = (
         model, data, float(t0), y0, mode0, float(t_end), t_out, options.rtol, options.atol,
         float(options.h_max), options.max_steps, options.stop_at_takeoff, options.event_tol,
-        y_out, mode_out, log_t, log_i, log_v, counters, final_y, final_mode, METHOD_NAMES[options.method],
-        np.zeros((2, 7, n)), np.zeros((6, n)), np.zeros((4, n)), np.zeros((2, n, n)), np.zeros(n, np.int64),
-        np.zeros((2, mode0.size), np.int64), np.zeros((3, nev)),
+        ws.y_out, ws.mode_out, log_t, log_i, log_v, counters, final_y, final_mode, METHOD_NAMES[options.method],
+        *ws.scratch,
     )
     _ensure_compiled(args)
     start = time.perf_counter()
     status, end, t_final = integrate_hybrid(*args)
     wall = time.perf_counter() - start
+    if status == STATUS_INCONSISTENT_START:
+        check_initial_mode(model, make_data(model), t0, y0, mode0, index)  # names what is wrong
     if status != 0:
         _raise_status(status, t_final, int(data.status[1]), index, options)
     n_out = int(counters[5])
@@ -186,8 +239,8 @@ def run(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOpt
     switches = [dict(time=t, kind=LOG_KIND_NAMES.get(kind, str(kind)), index=i, old=old, new=new, value=v)
                 for t, (kind, i, old, new), v in zip(log_t[:m].tolist(), log_i[:m].tolist(), log_v[:m].tolist())]
     return Trajectory(
-        t=t_out[:n_out].copy(), y=y_out[:n_out].copy(), mode=mode_out[:n_out].copy(), switches=switches,
-        t_final=float(t_final), y_final=final_y, mode_final=final_mode,
+        t=t_out[:n_out].copy(), y=ws.y_out[:n_out].copy(), mode=ws.mode_out[:n_out].copy(), switches=switches,
+        t_final=float(t_final), y_final=final_y.copy(), mode_final=final_mode.copy(),
         terminated=end == END_TERMINAL_EVENT, n_steps=int(counters[0]), n_rejected=int(counters[1]),
         n_rhs=int(counters[2]), wall_time_s=wall,
     )
