@@ -72,3 +72,17 @@ def test_contradictory_start_is_refused(landings):
     mode0[first] = 0
     with pytest.raises(InputError, match=rf"mode0\[{first}\] \(contact {s.index.contacts[first]}\).*declared inactive"):
         simulate.run(s.model, s.y0, mode0, 0.0, 0.1, landing_options(), index=s.index)
+
+
+def test_reused_evaluation_buffers_give_the_fresh_result(landings):
+    """``evaluate`` reuses its scratch Data the same way (the contractile-velocity solves of the
+    loads pass seed themselves from the sample before)."""
+    s2, s3 = landings[("forward", 2)], landings[("backward", 3)]
+    tr = _run(s2)
+    simulate._WORKSPACES.data = {}
+    reference = simulate.evaluate(s2.model, tr.t, tr.y, tr.mode, s2.gymnast_frames)
+    other = _run(s3)
+    simulate.evaluate(s3.model, other.t, other.y, other.mode, s3.gymnast_frames)
+    again = simulate.evaluate(s2.model, tr.t, tr.y, tr.mode, s2.gymnast_frames)
+    for name in simulate.HISTORY_FIELDS:
+        np.testing.assert_array_equal(getattr(again, name), getattr(reference, name), err_msg=name)

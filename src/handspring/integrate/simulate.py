@@ -291,6 +291,22 @@ _DYNAMICS_FIELDS = ("qdd", "fn", "ft", "friction_vt", "friction_hold", "actuator
 _LOADS_FIELDS = ("tau", "reactions")
 
 
+def _reused_data(model: Model):
+    """This thread's zeroed Data for the model's shape (see :class:`_Workspace`)."""
+    cache = getattr(_WORKSPACES, "data", None)
+    if cache is None:
+        cache = _WORKSPACES.data = {}
+    key = (model.n_frame, model.n_contact, model.n_friction, model.n_aux, model.n_actuator)
+    data = cache.get(key)
+    if data is None:
+        if len(cache) >= _MAX_WORKSPACES:
+            cache.pop(next(iter(cache)))
+        data = cache[key] = make_data(model)
+    else:
+        reset_data(data)
+    return data
+
+
 def evaluate(model: Model, t, y, mode, group_frames, outputs: str = "loads") -> Histories:
     """Derived histories at samples (t, y, mode) for the bodies in ``group_frames``.
 
@@ -313,7 +329,7 @@ def evaluate(model: Model, t, y, mode, group_frames, outputs: str = "loads") -> 
                com=z((n, 4)), angular_momentum=z(n), reactions=z((n, nf, 3)), frame_angle=z((n, nf)),
                frame_omega=z((n, nf)), actuator=z((n, model.n_actuator, 5)), frame_xy=z((n, nf, 2)),
                contact_xy=z((n, nc, 2)))
-    data = make_data(model)
+    data = _reused_data(model)
     status = evaluate_samples(model, data, t, y, mode, n, np.asarray(group_frames, np.int64), out["q"], out["qd"],
                               out["qdd"], out["tau"], out["gap"], out["s"], out["vn"], out["vt"], out["fn"], out["ft"],
                               out["friction_vt"], out["friction_hold"], out["com"], out["angular_momentum"],
