@@ -48,6 +48,7 @@ from handspring.engine.data import (
     FR_TWIST_W,
     FRI_HOLD,
 )
+from handspring.engine.fused import fused_add_bodies, fused_frame
 from handspring.engine.jit import kernel
 from handspring.engine.kinematics import point_acceleration, point_world
 from handspring.engine.model import (
@@ -151,14 +152,19 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
     Columns locked by sticking friction elements of ``mode`` are held at
     q̈ = 0 and their holding force (M q̈ + h - Q_g)_l - τ_l goes to
     ``data.friction[r, FRI_HOLD]``. Writes ``qdd`` (n_free,). Returns 0 or
-    STATUS_SINGULAR. Needs frame kinematics over the free columns.
+    STATUS_SINGULAR. Needs frame kinematics over the free columns. A fused subtree
+    (:mod:`handspring.engine.fused`) enters as one body of its attachment frame.
     """
     ab = data.aba
     nf = model.n_frame
     mark_locked(model, data, mode)
     for k in range(nf):
-        _body_inertia(model, data, k, with_bias)
+        if not fused_frame(model, k):
+            _body_inertia(model, data, k, with_bias)
+    fused_add_bodies(model, data, with_bias)
     for k in range(nf - 1, -1, -1):
+        if fused_frame(model, k):
+            continue
         col = data.colmap[k]
         if col >= 0 and data.lock[k] < 0:
             w, vx, vy = unit_twist(data, k)
@@ -168,6 +174,8 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
         if p >= 0:
             _add_to_parent(ab, k, p)
     for k in range(nf):
+        if fused_frame(model, k):
+            continue
         p = model.frame_i[k, FRAME_PARENT]
         aw = ab[p, AB_AW] if p >= 0 else 0.0
         ax = ab[p, AB_AX] if p >= 0 else 0.0

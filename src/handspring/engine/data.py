@@ -36,6 +36,7 @@ CR_COLUMNS = 4
 (AB_I00, AB_I01, AB_I02, AB_I11, AB_I12, AB_I22, AB_PZ, AB_PX, AB_PY, AB_UW, AB_UX, AB_UY,
  AB_D, AB_TAU, AB_AW, AB_AX, AB_AY) = range(17)
 AB_COLUMNS = 17
+MATS_MIN = 10  # Data.mats rows hold a fused subtree's 9 tabulated values and its mass (engine.fused)
 # rows of Data.aux
 AUX_VALUE, AUX_RATE, AUX_SOLVED_RATIO, AUX_SOLVED_SLOPE = range(4)
 AUX_ROWS = 4
@@ -58,7 +59,9 @@ class Data(NamedTuple):
     #                    origin (N·m), and the unit twist of the frame's own coordinate about
     #                    the world origin (ω; velocity x, y of the body point at the origin),
     #                    set where the coordinate has a column
-    mats: np.ndarray  # (1, nf, nf): [0] mass matrix over the columns (forward.mass_matrix_and_forcing)
+    mats: np.ndarray  # (1, m, m), m = max(nf, 10): [0] mass matrix over the columns
+    #                  (forward.mass_matrix_and_forcing); during the integration of a model with
+    #                  fused subtrees, row z holds subtree z's tabulated values (engine.fused)
     contact: np.ndarray  # (nc, 10) gap d (m, <0 penetration), v_n, v_t (m/s, relative to the
     #                      surface), R_n, R_t (N, on the point), point x, y, world tangent x, y,
     #                      tangential position s = (P - O)·t along the surface (m)
@@ -81,7 +84,7 @@ def make_data(model: Model) -> Data:
         gen=np.zeros((GEN_ROWS, nf)), colmap=np.full(nf, -1, np.int64),
         lock=np.full(nf, -1, np.int64), crba=np.zeros((nf, CR_COLUMNS)),
         aba=np.zeros((nf, AB_COLUMNS)), frame=frame,
-        mats=np.zeros((1, nf, nf)),
+        mats=np.zeros((1, max(nf, MATS_MIN), max(nf, MATS_MIN))),
         contact=np.zeros((nc, 10)), friction=np.zeros((nr, 3)), aux=np.zeros((AUX_ROWS, model.n_aux)),
         actuator=np.zeros((model.n_actuator, 5)), status=np.zeros(2, np.int64),
     )

@@ -136,25 +136,27 @@ def solve_accelerations(model, data, mode):
 def forward_kinematics(model, data, t, y):
     """The kinematic stages only at (t, y): state, drivers, frame kinematics over the free
     columns and contact kinematics; no forces, no accelerations of the free coordinates
-    (output samples that a score reads, initial-state solvers). Returns a status code."""
+    (output samples that a score reads, initial-state solvers). Every frame, fused subtrees
+    included. Returns a status code."""
     load_state(model, data, y)
-    status = evaluate_drivers(model, data, t)
+    status = evaluate_drivers(model, data, t, False)
     if status != STATUS_OK:
         return status
-    frame_kinematics(model, data, model.n_free)
+    frame_kinematics(model, data, model.n_free, False)
     contact_kinematics(model, data)
     return STATUS_OK
 
 
 @kernel(inline=True)
 def forward(model, data, t, y, mode):
-    """All stages at (t, y, mode); returns a status code (0 = OK)."""
+    """All stages at (t, y, mode); returns a status code (0 = OK). Fused subtrees
+    (:mod:`handspring.engine.fused`) act through their tables; their frames are not computed."""
     load_state(model, data, y)
-    status = evaluate_drivers(model, data, t)
+    status = evaluate_drivers(model, data, t, True)
     if status != STATUS_OK:
         return status
     n = model.n_free
-    frame_kinematics(model, data, n)
+    frame_kinematics(model, data, n, True)
     collect_forces(model, data, t, mode, n)
     for i in range(model.n_contact):
         if mode[i] == 1 and data.contact[i, CT_GAP] < -model.contact_f[i, CONTACT_MAX_PENETRATION]:

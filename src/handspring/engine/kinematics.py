@@ -41,6 +41,7 @@ from handspring.engine.data import (
     GEN_QDD,
     GEN_QFRC_GRAVITY,
 )
+from handspring.engine.fused import fused_frame, fused_update
 from handspring.engine.jit import kernel
 from handspring.engine.model import (
     DRIVER_BREAK_ADR,
@@ -73,15 +74,23 @@ STATUS_DRIVER_RANGE = 1  # a time-driven coordinate was asked outside its data
 DRIVER_RANGE_TOL = 1e-9  # s
 
 
-@kernel
-def evaluate_drivers(model, data, t):
-    """Set q, q̇, q̈ of every prescribed coordinate at time t (s).
+@kernel(inline=True)
+def evaluate_drivers(model, data, t, fused):
+    """Set q, q̇, q̈ of every prescribed coordinate at time t (s); with ``fused``, a model's
+    fused subtrees (:mod:`handspring.engine.fused`) read their tables instead.
 
     Returns a status code; ``data.status[1]`` names the coordinate on failure.
     """
     gen = data.gen
+    if fused:
+        root = fused_update(model, data, t)
+        if root >= 0:
+            data.status[1] = root
+            return STATUS_DRIVER_RANGE
     for i in range(model.driver_order.shape[0]):
         k = model.driver_order[i]
+        if fused and fused_frame(model, k):
+            continue
         drv = model.driver_i[k]
         kind = drv[DRIVER_TYPE]
         if kind == DRIVER_CONSTANT:
@@ -112,10 +121,11 @@ def evaluate_drivers(model, data, t):
     return STATUS_OK
 
 
-@kernel
-def frame_kinematics(model, data, ncol):
-    """World pose, velocity and known-acceleration part of every frame, and the
-    unit twist of every coordinate with a column (``FR_TWIST_*``).
+@kernel(inline=True)
+def frame_kinematics(model, data, ncol, fused):
+    """World pose, velocity and known-acceleration part of every frame (with ``fused``: but
+    those of fused subtrees), and the unit twist of every coordinate with a column
+    (``FR_TWIST_*``).
 
     Columns follow ``data.colmap``; accelerations of coordinates without a
     column (prescribed ones during integration) are folded into α/a together
@@ -124,6 +134,8 @@ def frame_kinematics(model, data, ncol):
     """
     fr = data.frame
     for k in range(model.n_frame):
+        if fused and fused_frame(model, k):
+            continue
         p = model.frame_i[k, FRAME_PARENT]
         if p < 0:
             ang_p = 0.0

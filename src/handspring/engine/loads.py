@@ -41,7 +41,7 @@ def joint_reactions(model, data, out):
     nf = model.n_frame
     for k in range(nf):
         data.colmap[k] = -1  # every acceleration known: frame_acc becomes the full acceleration
-    frame_kinematics(model, data, 0)
+    frame_kinematics(model, data, 0, False)
     gx = model.gravity[0]
     gy = model.gravity[1]
     fr = data.frame

@@ -90,6 +90,9 @@ CONTACT_LAW, CONTACT_FRAME, CONTACT_SURFACE_FRAME = 0, 1, 2
 # friction_i / friction_f
 FRICTION_KIND, FRICTION_CONTACT_ADR, FRICTION_CONTACT_NUM, FRICTION_REF_CONTACT, FRICTION_LOCK_COORD = range(5)
 FRICTION_MU_S, FRICTION_MU_K, FRICTION_V0, FRICTION_B, FRICTION_VLIM, FRICTION_VISCOUS_CAP = range(6)
+# fused_i (prescribed subtrees integrated as one body, engine.fused)
+FUSED_ATTACH, FUSED_ROOT, FUSED_BREAK_ADR, FUSED_COEF_ADR, FUSED_PIECES = range(5)
+FUSED_FUNCTIONS = 9  # tabulated functions of time per subtree (engine.fused)
 
 
 class Model(NamedTuple):

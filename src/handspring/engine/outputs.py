@@ -105,7 +105,7 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
             continue
         for k in range(nf):
             data.colmap[k] = k
-        frame_kinematics(model, data, nf)
+        frame_kinematics(model, data, nf, False)
         collect_forces(model, data, t[s], mode[s], nf)
         mass_matrix_and_forcing(model, data, nf)
         for i in range(nf):

@@ -19,6 +19,7 @@ import numpy as np
 
 from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, make_data, reset_data
 from handspring.engine.forward import forward
+from handspring.engine.fused import plain_model
 from handspring.engine.model import (
     FRICTION_KIND,
     FRICTION_MU_S,
@@ -319,6 +320,7 @@ def evaluate(model: Model, t, y, mode, group_frames, outputs: str = "loads") -> 
     if outputs not in OUTPUT_LEVELS:
         raise InputError("<options>", "outputs", f"must be one of {', '.join(OUTPUT_LEVELS)}, got {outputs!r}")
     level = OUTPUT_LEVELS[outputs]
+    model = plain_model(model)  # every frame: the histories name them all
     t = np.ascontiguousarray(t, float)
     y = np.ascontiguousarray(np.atleast_2d(y), float)
     mode = np.ascontiguousarray(np.atleast_2d(mode), np.int64)

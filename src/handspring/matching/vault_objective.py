@@ -125,6 +125,10 @@ class VaultProblem:
         other = setup_vault(self.trial, with_values(self.base, {name: v1}))
         if not np.array_equal(other.y0, self.setup.y0):
             raise RuntimeError(f"parameter {name} changes the initial state; it cannot be patched")
+        a, b = self.setup.model.pp_coefs, other.model.pp_coefs  # drivers and fused-subtree tables
+        if a.shape != b.shape or not np.array_equal(a, b):
+            raise RuntimeError(f"parameter {name} changes the prescribed motion or a fused subtree's tables; "
+                               "it cannot be patched")
         owned = []
         for table in MODEL_TABLES:
             a, b = getattr(self.setup.model, table).ravel(), getattr(other.model, table).ravel()

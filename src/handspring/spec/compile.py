@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from handspring.engine import model as m
+from handspring.engine.fused import fuse_prescribed_subtrees
 from handspring.errors import InputError
 from handspring.spec.elements import (
     Body,
@@ -199,8 +200,13 @@ def _pack_drivers(src, coords, drivers, n):
     )
 
 
-def compile_model(spec: ModelSpec) -> tuple[m.Model, ModelIndex]:
-    """Validate ``spec`` and return the compiled model and its name index."""
+def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelIndex]:
+    """Validate ``spec`` and return the compiled model and its name index.
+
+    ``fuse``: integrate every subtree whose joints are all prescribed and on which no force
+    element acts as one body read from tables of time (:mod:`handspring.engine.fused`: the
+    same motion, each tabulated quantity within 1e-11, a cheaper right-hand side; the model
+    is then a ``FusedModel``). ``False`` keeps every frame in the integration."""
     src = spec.source
     _check_finite(src, "gravity", spec.gravity)
     frames = _expand_joints(spec)
@@ -246,6 +252,8 @@ def compile_model(spec: ModelSpec) -> tuple[m.Model, ModelIndex]:
         frame_i=np.ascontiguousarray(frame_i, np.int64), frame_f=frame_f,
         free_coord=np.array(free, np.int64), frame_ancestors=ancestors, frame_depth=depth, **drv, **springs, **contacts, **frictions,
     )
+    if fuse:
+        model = fuse_prescribed_subtrees(model)
     index = ModelIndex(
         coordinates=tuple(names),
         frames={k: v for k, v in frame_of.items() if not k.startswith("@")},

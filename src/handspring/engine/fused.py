@@ -1,0 +1,420 @@
+"""Prescribed subtrees integrated as one body.
+
+A subtree whose every joint is prescribed (as functions of time, directly or
+through other prescribed coordinates) and on which no force element acts
+moves relative to its attachment frame P (the parent of the subtree's root)
+as a function of time alone: the vault gymnast's upper trunk, lower trunk,
+thighs and shanks hanging from the shoulder slide. The integration needs from
+it only the wrench it exerts on P, which follows from nine functions of time
+in P's frame (bodies i of the subtree, CoM ρ_i, mass m_i, inertia I_i,
+angle φ_i relative to P)::
+
+    Mc = Σ m_i ρ_i, its first and second derivatives  (6 functions)
+    J  = Σ (I_i + m_i |ρ_i|²)       inertia about P's origin
+    K  = Σ m_i ρ_i · ρ̇_i            (= J̇ / 2, its part from the bodies' motion)
+    L  = Σ (m_i ρ_i × ρ̈_i + I_i φ̈_i) rate of the relative angular momentum about P
+
+With u = R_P Mc and P's known motion (ω, α, origin acceleration a), the
+subtree adds to P's articulated inertia the mass M, the first moment
+M o_P + u and the inertia J + 2 o_P·u + M |o_P|² about the world origin, and
+to its bias wrench (force and moment about P's origin)::
+
+    F   = M (a - g) + α ⊥u - ω² u + 2 ω ⊥(R_P Mċ) + R_P Mc̈
+    N_P = u × (a - g) + α J + 2 ω K + L
+
+(⊥ turns a vector by +90°; the terms come from summing each body's
+m_i (a_i - g) and I_i α_i with a_i written in P's frame.) The nine functions
+are tabulated once per model from the exact kinematics, as polynomials of
+degree 5 per piece (fitted through six Chebyshev nodes), the pieces split
+until every function matches at seven check points to ``FUSION_TOL`` of its
+largest magnitude. The right-hand side then reads nine polynomials instead of
+the subtree's drivers, frame kinematics and articulated-body terms. The
+output pass (histories, joint torques and reactions) runs on the full tree
+(:func:`plain_model`).
+
+A model with fused subtrees is a :class:`FusedModel` (the Model's fields and
+two more), a type of its own: the kernels ask the hooks below, which numba
+resolves by type, so for a plain Model they compile to nothing and its
+kernels are the same as without this module.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba.extending import overload
+
+from handspring.engine.data import (
+    AB_I00,
+    AB_I01,
+    AB_I02,
+    AB_I11,
+    AB_I22,
+    AB_PX,
+    AB_PY,
+    AB_PZ,
+    FR_ALPHA,
+    FR_AX,
+    FR_AY,
+    FR_COS,
+    FR_OMEGA,
+    FR_SIN,
+    FR_VX,
+    FR_VY,
+    FR_X,
+    FR_Y,
+    make_data,
+)
+from handspring.engine.jit import kernel
+from handspring.engine.model import (
+    DRIVER_BREAK_ADR,
+    DRIVER_COORDINATE,
+    DRIVER_FREE,
+    DRIVER_NUM,
+    DRIVER_SOURCE,
+    DRIVER_TIME,
+    DRIVER_TYPE,
+    FRAME_COM_X,
+    FRAME_COM_Y,
+    FRAME_INERTIA,
+    FRAME_MASS,
+    FRAME_PARENT,
+    FRICTION_LOCK_COORD,
+    FUSED_ATTACH,
+    FUSED_BREAK_ADR,
+    FUSED_COEF_ADR,
+    FUSED_FUNCTIONS,
+    FUSED_PIECES,
+    FUSED_ROOT,
+    Model,
+    state_size,
+)
+from handspring.engine.ppoly import ppoly_find_interval
+
+FZ_MCX, FZ_MCY, FZ_MCDX, FZ_MCDY, FZ_MCDDX, FZ_MCDDY, FZ_J, FZ_K, FZ_L = range(FUSED_FUNCTIONS)
+FZ_MASS = FUSED_FUNCTIONS  # the last value: the subtree's total mass (kg)
+FUSION_TOL = 1e-11  # per function, relative to its largest magnitude over the trial
+MIN_PIECE = 1e-9  # s: a piece this short is kept whatever its error (a kink of a table's slope)
+TIME_TOL = 1e-9  # s, as the drivers' range check
+_CHEBYSHEV = 0.5 + 0.5 * np.cos(np.pi * (2 * np.arange(6) + 1) / 12)[::-1]  # nodes in [0, 1]
+_CHECKS = np.concatenate([[0.0], 0.5 * (_CHEBYSHEV[1:] + _CHEBYSHEV[:-1]), [1.0]])
+
+
+# --------------------------------------------------------------------------------------------- kernels
+
+
+# A Model with fused subtrees: every Model field (kept in step with Model by construction), then
+# frame_fused ((nf,) int: the subtree holding frame k, or -1) and fused_i ((nz, 5) int: FUSED_*
+# columns). The tables live in pp_breaks and pp_coefs: at the coefficient address a row with the
+# total mass (kg) in column 0, then 9 rows per piece (ascending powers of t - piece start). A type
+# of its own, so numba compiles the fused kernels apart from the plain ones.
+FusedModel = NamedTuple("FusedModel", [*Model.__annotations__.items(), ("frame_fused", np.ndarray),
+                                       ("fused_i", np.ndarray)])
+
+
+def plain_model(model):
+    """The model with every frame integrated (a FusedModel's Model fields; a Model as it is)."""
+    return Model(*model[: len(Model._fields)]) if isinstance(model, FusedModel) else model
+
+
+def _is_fused_type(model) -> bool:
+    return getattr(model, "instance_class", None) is FusedModel
+
+
+# The hooks. Plain Python bodies serve NUMBA_DISABLE_JIT; compiled callers get the
+# overloads, which for a plain Model return constants (folded away).
+
+
+def fused_frame(model, k):
+    """Whether frame k belongs to a fused subtree."""
+    return isinstance(model, FusedModel) and model.frame_fused[k] >= 0
+
+
+@overload(fused_frame, inline="always")
+def _fused_frame(model, k):
+    if not _is_fused_type(model):
+        return lambda model, k: False
+    return lambda model, k: model.frame_fused[k] >= 0
+
+
+def fused_update(model, data, t):
+    """Evaluate the subtrees' tables at t (s) into the rows z of ``data.mats[0]`` (scratch of
+    the mass matrix, which the integration does not use). Returns the root frame of a
+    subtree whose table does not cover t, else -1."""
+    return _fused_values(model, data, t) if isinstance(model, FusedModel) else -1
+
+
+@overload(fused_update, inline="always")
+def _fused_update(model, data, t):
+    if not _is_fused_type(model):
+        return lambda model, data, t: -1
+    return lambda model, data, t: _fused_values(model, data, t)
+
+
+def fused_add_bodies(model, data, with_bias):
+    """Add each fused subtree to its attachment frame's rows of ``data.aba``."""
+    if isinstance(model, FusedModel):
+        _add_fused_bodies(model, data, with_bias)
+
+
+@overload(fused_add_bodies, inline="always")
+def _fused_add_bodies(model, data, with_bias):
+    if not _is_fused_type(model):
+        return lambda model, data, with_bias: None
+    return lambda model, data, with_bias: _add_fused_bodies(model, data, with_bias)
+
+
+@kernel(inline=True)
+def _fused_values(model, data, t):
+    values = data.mats[0]
+    for z in range(model.fused_i.shape[0]):
+        b0 = model.fused_i[z, FUSED_BREAK_ADR]
+        n = model.fused_i[z, FUSED_PIECES]
+        c0 = model.fused_i[z, FUSED_COEF_ADR]
+        breaks = model.pp_breaks[b0 : b0 + n + 1]
+        if t < breaks[0] - TIME_TOL or t > breaks[n] + TIME_TOL:
+            return model.fused_i[z, FUSED_ROOT]
+        i = ppoly_find_interval(breaks, t)
+        dt = t - breaks[i]
+        row = c0 + 1 + FUSED_FUNCTIONS * i
+        for j in range(FUSED_FUNCTIONS):
+            c = model.pp_coefs[row + j]
+            values[z, j] = c[0] + dt * (c[1] + dt * (c[2] + dt * (c[3] + dt * (c[4] + dt * c[5]))))
+        values[z, FZ_MASS] = model.pp_coefs[c0, 0]
+    return -1
+
+
+@kernel(inline=True)
+def _add_fused_bodies(model, data, with_bias):
+    """Each fused subtree's spatial inertia (and, ``with_bias``, the wrench that gives it its
+    known motion against gravity) added to its attachment frame's rows of ``data.aba``."""
+    ab = data.aba
+    fr = data.frame
+    for z in range(model.fused_i.shape[0]):
+        p = model.fused_i[z, FUSED_ATTACH]
+        f = data.mats[0, z]
+        mass = f[FZ_MASS]
+        c = fr[p, FR_COS]
+        s = fr[p, FR_SIN]
+        ox = fr[p, FR_X]
+        oy = fr[p, FR_Y]
+        ux = c * f[FZ_MCX] - s * f[FZ_MCY]
+        uy = s * f[FZ_MCX] + c * f[FZ_MCY]
+        ab[p, AB_I00] += f[FZ_J] + 2.0 * (ox * ux + oy * uy) + mass * (ox * ox + oy * oy)
+        ab[p, AB_I01] -= mass * oy + uy
+        ab[p, AB_I02] += mass * ox + ux
+        ab[p, AB_I11] += mass
+        ab[p, AB_I22] += mass
+        if not with_bias:
+            continue
+        vx = c * f[FZ_MCDX] - s * f[FZ_MCDY]
+        vy = s * f[FZ_MCDX] + c * f[FZ_MCDY]
+        wx = c * f[FZ_MCDDX] - s * f[FZ_MCDDY]
+        wy = s * f[FZ_MCDDX] + c * f[FZ_MCDDY]
+        om = fr[p, FR_OMEGA]
+        al = fr[p, FR_ALPHA]
+        ex = fr[p, FR_AX] - model.gravity[0]
+        ey = fr[p, FR_AY] - model.gravity[1]
+        fx = mass * ex - al * uy - om * om * ux - 2.0 * om * vy + wx
+        fy = mass * ey + al * ux - om * om * uy + 2.0 * om * vx + wy
+        n_p = ux * ey - uy * ex + al * f[FZ_J] + 2.0 * om * f[FZ_K] + f[FZ_L]
+        ab[p, AB_PZ] += n_p + ox * fy - oy * fx
+        ab[p, AB_PX] += fx
+        ab[p, AB_PY] += fy
+
+
+# --------------------------------------------------------------------------------------------- tables
+
+
+def fusable_subtrees(model: Model) -> list[list[int]]:
+    """The maximal subtrees (frame lists, root first) that can be integrated as one body:
+    at least two frames, every coordinate prescribed, a time driver among them or their
+    sources, no contact, spring, point spring, actuator or friction lock on them, no
+    coordinate outside prescribed as a function of one inside, and a parent frame."""
+    nf = model.n_frame
+    parent = model.frame_i[:, FRAME_PARENT]
+    children = [[] for _ in range(nf)]
+    for k in range(nf):
+        if parent[k] >= 0:
+            children[parent[k]].append(k)
+    blocked = set(model.contact_i[:, 1].tolist()) | set(model.contact_i[:, 2].tolist())
+    blocked |= set(model.point_spring_i.ravel().tolist()) | set(model.spring_i[:, 1].tolist())
+    blocked |= set(model.actuator_i[:, 0].tolist()) | set(model.friction_i[:, FRICTION_LOCK_COORD].tolist())
+    kind = model.driver_i[:, DRIVER_TYPE]
+    source = model.driver_i[:, DRIVER_SOURCE]
+
+    def subtree(k):
+        out, stack = [], [k]
+        while stack:
+            j = stack.pop()
+            out.append(j)
+            stack.extend(reversed(children[j]))
+        return sorted(out)
+
+    def ok(frames):
+        inside = set(frames)
+        if len(frames) < 2 or inside & blocked or any(kind[j] == DRIVER_FREE for j in frames):
+            return False
+        if any(kind[j] == DRIVER_COORDINATE and source[j] in inside for j in range(nf) if j not in inside):
+            return False
+        if not any(kind[j] == DRIVER_TIME for j in _time_sources(model, frames)):
+            return False
+        return sum(model.frame_f[j, FRAME_MASS] for j in frames) > 0.0
+
+    found, taken = [], set()
+    for k in range(nf):  # parents come before children: the first qualifying root is the largest subtree
+        if parent[k] < 0 or k in taken:
+            continue
+        frames = subtree(k)
+        if ok(frames):
+            found.append(frames)
+            taken |= set(frames)
+    return found
+
+
+def _time_sources(model: Model, frames) -> list[int]:
+    """The time-driven coordinates the prescribed coordinates ``frames`` depend on."""
+    out, stack, seen = [], list(frames), set()
+    while stack:
+        j = stack.pop()
+        if j in seen:
+            continue
+        seen.add(j)
+        kind = model.driver_i[j, DRIVER_TYPE]
+        if kind == DRIVER_TIME:
+            out.append(j)
+        elif kind == DRIVER_COORDINATE:
+            stack.append(int(model.driver_i[j, DRIVER_SOURCE]))
+    return out
+
+
+def _knots(model: Model, frames) -> np.ndarray:
+    """Breaks of the time drivers behind ``frames`` within their common range."""
+    lo, hi, breaks = -np.inf, np.inf, []
+    for j in _time_sources(model, frames):
+        b0, n = model.driver_i[j, DRIVER_BREAK_ADR], model.driver_i[j, DRIVER_NUM]
+        b = model.pp_breaks[b0 : b0 + n + 1]
+        lo, hi = max(lo, b[0]), min(hi, b[-1])
+        breaks.append(b)
+    knots = np.unique(np.concatenate(breaks))
+    return np.unique(np.concatenate([[lo, hi], knots[(knots > lo) & (knots < hi)]]))
+
+
+def composite_samples(model: Model, frames, attach: int, times) -> np.ndarray:
+    """The nine functions (FZ_* columns) of the subtree ``frames`` hanging from ``attach``
+    at ``times`` (s), from the exact kinematics of the full tree (free coordinates at zero:
+    the subtree's motion relative to ``attach`` does not depend on them)."""
+    from handspring.engine.forward import forward_kinematics
+
+    model = plain_model(model)
+    data = make_data(model)
+    y = np.zeros(state_size(model))
+    rows = np.array([attach, *frames])
+    snap = np.empty((len(times), rows.size, data.frame.shape[1]))
+    for i, t in enumerate(times):
+        status = forward_kinematics(model, data, float(t), y)
+        if status != 0:
+            raise ValueError(f"kinematics failed at t = {t} s (status {status})")
+        snap[i] = data.frame[rows]
+    return _composite(model, frames, snap)
+
+
+def _composite(model: Model, frames, snap) -> np.ndarray:
+    """FZ_* columns from frame snapshots (samples, 1 + len(frames), FR columns), row 0 the attachment."""
+    p = snap[:, 0]
+    cp, sp = p[:, FR_COS, None], p[:, FR_SIN, None]
+    op = np.stack([p[:, FR_X], p[:, FR_Y]], -1)[:, None]
+    vp = np.stack([p[:, FR_VX], p[:, FR_VY]], -1)[:, None]
+    ap = np.stack([p[:, FR_AX], p[:, FR_AY]], -1)[:, None]
+    om_p, al_p = p[:, FR_OMEGA, None], p[:, FR_ALPHA, None]
+    b = snap[:, 1:]
+    mass = model.frame_f[frames, FRAME_MASS]
+    inertia = model.frame_f[frames, FRAME_INERTIA]
+    com = model.frame_f[frames][:, [FRAME_COM_X, FRAME_COM_Y]]
+    c, s, om, al = b[..., FR_COS], b[..., FR_SIN], b[..., FR_OMEGA], b[..., FR_ALPHA]
+    rc = np.stack([c * com[:, 0] - s * com[:, 1], s * com[:, 0] + c * com[:, 1]], -1)  # world CoM offsets
+
+    def perp(v):
+        return np.stack([-v[..., 1], v[..., 0]], -1)
+
+    r = np.stack([b[..., FR_X], b[..., FR_Y]], -1) + rc
+    v = np.stack([b[..., FR_VX], b[..., FR_VY]], -1) + om[..., None] * perp(rc)
+    a = np.stack([b[..., FR_AX], b[..., FR_AY]], -1) + al[..., None] * perp(rc) - (om * om)[..., None] * rc
+    d = r - op
+
+    def to_p(w):  # world vector into P's axes
+        return np.stack([cp * w[..., 0] + sp * w[..., 1], -sp * w[..., 0] + cp * w[..., 1]], -1)
+
+    rho = to_p(d)
+    rho_d = to_p(v - vp - om_p[..., None] * perp(d))
+    rel_v = np.stack([cp * rho_d[..., 0] - sp * rho_d[..., 1], sp * rho_d[..., 0] + cp * rho_d[..., 1]], -1)
+    rho_dd = to_p(a - ap - al_p[..., None] * perp(d) + (om_p * om_p)[..., None] * d - 2.0 * om_p[..., None] * perp(rel_v))
+    phi_dd = al - al_p
+    m = mass[None, :, None]
+    out = np.empty((snap.shape[0], FUSED_FUNCTIONS))
+    out[:, [FZ_MCX, FZ_MCY]] = (m * rho).sum(1)
+    out[:, [FZ_MCDX, FZ_MCDY]] = (m * rho_d).sum(1)
+    out[:, [FZ_MCDDX, FZ_MCDDY]] = (m * rho_dd).sum(1)
+    out[:, FZ_J] = (inertia + mass * (rho * rho).sum(-1)).sum(1)
+    out[:, FZ_K] = (mass * (rho * rho_d).sum(-1)).sum(1)
+    out[:, FZ_L] = (mass * (rho[..., 0] * rho_dd[..., 1] - rho[..., 1] * rho_dd[..., 0]) + inertia * phi_dd).sum(1)
+    return out
+
+
+def _fit(values, width):
+    """Coefficients (9, 6), ascending powers of t - start, through the six Chebyshev samples."""
+    vander = np.vander(_CHEBYSHEV, 6, increasing=True)
+    coefs = np.linalg.solve(vander, values)  # (6, 9) in powers of (t - start) / width
+    return (coefs / width ** np.arange(6)[:, None]).T
+
+
+def tabulate(model: Model, frames, attach: int) -> tuple[np.ndarray, np.ndarray]:
+    """(breaks, coefs (pieces, 9, 6)) of the subtree's functions over its drivers' range."""
+    knots = _knots(model, frames)
+    pending = list(zip(knots[:-1], knots[1:]))
+    done, scale = [], None
+    while pending:
+        times = np.concatenate([np.concatenate([a + (b - a) * _CHEBYSHEV, a + (b - a) * _CHECKS]) for a, b in pending])
+        samples = composite_samples(model, frames, attach, times).reshape(len(pending), 13, FUSED_FUNCTIONS)
+        if scale is None:
+            scale = np.abs(samples).reshape(-1, FUSED_FUNCTIONS).max(0) + 1e-300
+        split = []
+        for (a, b), sample in zip(pending, samples):
+            coefs = _fit(sample[:6], b - a)
+            dt = (b - a) * _CHECKS
+            fitted = np.array([np.polyval(row[::-1], dt) for row in coefs]).T
+            if np.all(np.abs(fitted - sample[6:]) <= FUSION_TOL * scale) or b - a <= MIN_PIECE:
+                done.append((a, b, coefs))
+            else:
+                mid = 0.5 * (a + b)
+                split += [(a, mid), (mid, b)]
+        pending = split
+    done.sort(key=lambda piece: piece[0])
+    breaks = np.array([piece[0] for piece in done] + [done[-1][1]])
+    return breaks, np.array([piece[2] for piece in done])
+
+
+def fuse_prescribed_subtrees(model: Model):
+    """``model`` with every fusable subtree (:func:`fusable_subtrees`) integrated as one body
+    (a :class:`FusedModel`), or ``model`` itself if there is none."""
+    subtrees = fusable_subtrees(model)
+    if not subtrees:
+        return model
+    frame_fused = np.full(model.n_frame, -1, np.int64)
+    rows, breaks_all, coefs_all = [], [model.pp_breaks], [model.pp_coefs]
+    n_breaks, n_coefs = model.pp_breaks.size, model.pp_coefs.shape[0]
+    for z, frames in enumerate(subtrees):
+        attach = int(model.frame_i[frames[0], FRAME_PARENT])
+        breaks, coefs = tabulate(model, frames, attach)
+        frame_fused[frames] = z
+        rows.append((attach, frames[0], n_breaks, n_coefs, coefs.shape[0]))
+        mass_row = np.zeros((1, 6))
+        mass_row[0, 0] = model.frame_f[frames, FRAME_MASS].sum()
+        block = np.concatenate([mass_row, coefs.reshape(-1, 6)])
+        breaks_all.append(breaks)
+        coefs_all.append(block)
+        n_breaks += breaks.size
+        n_coefs += block.shape[0]
+    base = model._replace(pp_breaks=np.concatenate(breaks_all), pp_coefs=np.ascontiguousarray(np.concatenate(coefs_all)))
+    return FusedModel(*base, frame_fused=frame_fused, fused_i=np.array(rows, np.int64))

@@ -1,0 +1,78 @@
+"""Prescribed subtrees integrated as one body (:mod:`handspring.engine.fused`) against the full tree.
+
+* Which subtrees fuse: the vault gymnast's shoulder frame, trunk halves, thighs and shanks (every
+  joint prescribed, no force element), hanging from the shoulder slide; nothing in a landing
+  (every joint torque-driven); ``fuse=False`` keeps the plain model.
+* The same dynamics: along the whole demo:vault-L1 contact (two-state friction, every mode it
+  passes through), the fused right-hand side equals the full tree's to 1e-10 relative, and a
+  whole run takes the same steps and switches to a take-off state within 1e-10.
+* The output pass runs on the full tree: the histories of a fused run name every frame.
+* A free chain whose two joints are prescribed fuses its last two links; the conservation laws of
+  tests/engine/test_flight_conservation.py, independent of the engine, check that case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from handspring.engine.data import make_data
+from handspring.engine.forward import rhs
+from handspring.engine.fused import FusedModel, fusable_subtrees, plain_model
+from handspring.integrate.simulate import SimulationOptions, evaluate, run
+from handspring.models.landing import setup_landing
+from handspring.models.landing_parameters import default_landing_parameters
+from handspring.models.vault import build_spec, setup_vault
+from handspring.models.vault_parameters import default_parameters
+from handspring.spec import compile_model
+from handspring.trials.vault_trial import load_vault_trial, resolve_trial
+
+
+@pytest.fixture(scope="module")
+def vault():
+    trial = load_vault_trial(resolve_trial("demo:vault-L1"))
+    setup = setup_vault(trial, default_parameters("two-state"))
+    return trial, setup
+
+
+def _run(model, setup, trial):
+    return run(model, setup.y0, setup.mode0, trial.initial.time, float(trial.time[-1]), SimulationOptions(),
+               index=setup.index)
+
+
+def test_the_vault_upper_body_fuses_and_nothing_else(vault):
+    trial, setup = vault
+    model, index = setup.model, setup.index
+    assert isinstance(model, FusedModel)
+    fused = sorted(k for name, k in index.frames.items() if model.frame_fused[k] >= 0)
+    names = {k: name for name, k in index.frames.items()}
+    assert [names[k] for k in fused] == ["shoulder_frame", "upper_trunk", "lower_trunk", "thighs", "shanks"]
+    assert model.fused_i[0, 0] == index.frames["shoulder_slide"]
+    plain, _ = compile_model(build_spec(trial, default_parameters("two-state"), None, None, None), fuse=False)
+    assert not isinstance(plain, FusedModel)
+    landing = setup_landing(default_landing_parameters(), "forward", 3).model
+    assert not isinstance(landing, FusedModel) and fusable_subtrees(landing) == []
+
+
+def test_fused_right_hand_side_equals_the_full_trees(vault):
+    trial, setup = vault
+    fused, full = setup.model, plain_model(setup.model)
+    tr = _run(full, setup, trial)
+    assert len({tuple(m) for m in tr.mode}) >= 4  # flight, sliding and sticking hand states
+    d_fused, d_full = make_data(fused), make_data(full)
+    worst = 0.0
+    for t, y, mode in zip(tr.t, tr.y, tr.mode):
+        a, b = np.zeros_like(y), np.zeros_like(y)
+        assert rhs(fused, d_fused, t, y, mode, a) == 0 and rhs(full, d_full, t, y, mode, b) == 0
+        worst = max(worst, float(np.max(np.abs(a - b) / (1.0 + np.abs(b)))))
+    assert worst < 1e-10
+
+
+def test_fused_run_equals_the_full_trees(vault):
+    trial, setup = vault
+    a, b = _run(setup.model, setup, trial), _run(plain_model(setup.model), setup, trial)
+    assert (a.n_steps, [s["kind"] for s in a.switches]) == (b.n_steps, [s["kind"] for s in b.switches])
+    np.testing.assert_allclose([s["time"] for s in a.switches], [s["time"] for s in b.switches], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.y_final, b.y_final, rtol=1e-10, atol=1e-12)
+    hist = evaluate(setup.model, a.t, a.y, a.mode, setup.gymnast_frames)
+    assert np.all(np.isfinite(hist.frame_xy[:, setup.index.frames["shanks"]]))  # the output pass has every frame
