@@ -195,24 +195,34 @@ class _Workspace:
 
 
 _WORKSPACES = threading.local()
-_MAX_WORKSPACES = 8  # run shapes kept per thread
+_MAX_WORKSPACES = 8  # run shapes kept per thread, per kind
+
+
+def _thread_cached(kind: str, key: tuple, build, reset):
+    """This thread's buffers of ``kind`` for ``key``: ``build()`` the first time, else the kept
+    ones after ``reset(buffers)``."""
+    cache = getattr(_WORKSPACES, kind, None)
+    if cache is None:
+        cache = {}
+        setattr(_WORKSPACES, kind, cache)
+    buffers = cache.get(key)
+    if buffers is None:
+        if len(cache) >= _MAX_WORKSPACES:
+            cache.pop(next(iter(cache)))
+        buffers = cache[key] = build()
+    else:
+        reset(buffers)
+    return buffers
+
+
+def _data_key(model: Model) -> tuple:
+    return model.n_frame, model.n_contact, model.n_friction, model.n_aux, model.n_actuator
 
 
 def _workspace(model: Model, n: int, n_mode: int, n_out: int, max_switches: int) -> _Workspace:
     """This thread's zeroed workspace for the run shape (a new one the first time)."""
-    cache = getattr(_WORKSPACES, "cache", None)
-    if cache is None:
-        cache = _WORKSPACES.cache = {}
-    key = (model.n_frame, model.n_contact, model.n_friction, model.n_aux, model.n_actuator, n, n_mode, n_out,
-           max_switches)
-    ws = cache.get(key)
-    if ws is None:
-        if len(cache) >= _MAX_WORKSPACES:
-            cache.pop(next(iter(cache)))
-        ws = cache[key] = _Workspace(model, n, n_mode, n_out, max_switches)
-    else:
-        ws.reset()
-    return ws
+    return _thread_cached("cache", (*_data_key(model), n, n_mode, n_out, max_switches),
+                          lambda: _Workspace(model, n, n_mode, n_out, max_switches), _Workspace.reset)
 
 
 def run(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOptions | None = None,
@@ -294,18 +304,7 @@ _LOADS_FIELDS = ("tau", "reactions")
 
 def _reused_data(model: Model):
     """This thread's zeroed Data for the model's shape (see :class:`_Workspace`)."""
-    cache = getattr(_WORKSPACES, "data", None)
-    if cache is None:
-        cache = _WORKSPACES.data = {}
-    key = (model.n_frame, model.n_contact, model.n_friction, model.n_aux, model.n_actuator)
-    data = cache.get(key)
-    if data is None:
-        if len(cache) >= _MAX_WORKSPACES:
-            cache.pop(next(iter(cache)))
-        data = cache[key] = make_data(model)
-    else:
-        reset_data(data)
-    return data
+    return _thread_cached("data", _data_key(model), lambda: make_data(model), reset_data)
 
 
 def evaluate(model: Model, t, y, mode, group_frames, outputs: str = "loads") -> Histories:
