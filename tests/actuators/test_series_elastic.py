@@ -49,7 +49,7 @@ from handspring.engine.data import (
     GEN_QFRC_ACTUATOR,
     make_data,
 )
-from handspring.engine.forward import forward, rhs
+from handspring.engine.forward import forward_outlined, rhs_outlined
 from handspring.engine.model import state_size
 from handspring.integrate.simulate import SimulationOptions, run
 from handspring.models.landing_parameters import GENERATOR_JOINTS, SIDES, default_landing_parameters
@@ -404,7 +404,7 @@ def test_isometric_state_forward():
     model, _ = one_joint_model()
     y, theta, ce_e, ce_f, sec_e, sec_f, net = isometric_state()
     data = make_data(model)
-    assert forward(model, data, 0.0, y, np.zeros(0, np.int64)) == 0
+    assert forward_outlined(model, data, 0.0, y, np.zeros(0, np.int64)) == 0
     act = data.actuator[0]
     assert abs(act[ACTD_OMEGA_EXTENSOR]) < 1e-8
     assert abs(act[ACTD_OMEGA_FLEXOR]) < 1e-8
@@ -418,7 +418,7 @@ def test_isometric_state_forward():
     assert net == pytest.approx(171.89, abs=0.01)
     assert data.gen[GEN_QFRC_ACTUATOR, 0] == pytest.approx(SIGN * net, rel=1e-12)
     dydt = np.zeros(4)
-    assert rhs(model, data, 0.0, y, np.zeros(0, np.int64), dydt) == 0
+    assert rhs_outlined(model, data, 0.0, y, np.zeros(0, np.int64), dydt) == 0
     assert np.all(np.abs(dydt[2:]) < 1e-10)
 
 
@@ -430,7 +430,7 @@ def test_isometric_state_held_by_an_external_spring_stays_put():
     y0, _, _, _, _, _, net = isometric_state()
     model, index = one_joint_model(spring_rest=Q0 - SIGN * net / SPRING_K)
     data = make_data(model)
-    assert forward(model, data, 0.0, y0, np.zeros(0, np.int64)) == 0
+    assert forward_outlined(model, data, 0.0, y0, np.zeros(0, np.int64)) == 0
     assert abs(data.gen[GEN_QDD, 0]) < 1e-10
     traj = run(model, y0, np.zeros(0, np.int64), 0.0, 0.05, SimulationOptions(rtol=1e-10, atol=1e-12), index=index)
     assert traj.t[-1] == pytest.approx(0.05)
@@ -462,7 +462,7 @@ def test_dynamic_sec_rates_are_the_contractile_velocities():
     dydt = np.zeros(4)
     omegas = []
     for t, y in zip(traj.t, traj.y):
-        assert rhs(model, data, t, y, np.zeros(0, np.int64), dydt) == 0
+        assert rhs_outlined(model, data, t, y, np.zeros(0, np.int64), dydt) == 0
         act = data.actuator[0]
         w_e, w_f = act[ACTD_OMEGA_EXTENSOR], act[ACTD_OMEGA_FLEXOR]
         omegas.append((w_e, w_f))

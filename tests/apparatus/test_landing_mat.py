@@ -30,7 +30,7 @@ from handspring.apparatus.landing_mat import (
     plate_forces,
 )
 from handspring.engine.data import CT_GAP, GEN_QDD, make_data
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.model import SPRING_K1, SPRING_REST
 from handspring.integrate.simulate import SimulationOptions, run
 from handspring.models.landing_parameters import default_landing_parameters
@@ -79,7 +79,7 @@ def test_unloaded_mat_is_in_static_equilibrium_at_zero():
     assert k3 * rest["mat_layer3_support"] == pytest.approx((2.44 + 3.67) * G, rel=1e-14)
 
     data = make_data(model)
-    assert forward(model, data, 0.0, np.zeros(6), np.zeros(0, np.int64)) == 0
+    assert forward_outlined(model, data, 0.0, np.zeros(6), np.zeros(0, np.int64)) == 0
     assert np.all(np.abs(data.gen[GEN_QDD]) < 1e-9)
 
     traj = run(model, np.zeros(6), np.zeros(0, np.int64), 0.0, 0.05, SimulationOptions(rtol=1e-10, atol=1e-12),
@@ -159,7 +159,7 @@ def test_point_mass_settles_to_the_series_spring_deflections():
     assert y[by] == pytest.approx(d1 + d2 + d3, rel=1e-3)
     assert d3 == pytest.approx(-0.740e-3, abs=1e-6) and d1 + d2 + d3 == pytest.approx(-23.92e-3, abs=1e-5)
     data = make_data(model)
-    assert forward(model, data, traj.t[-1], y, traj.mode[-1]) == 0
+    assert forward_outlined(model, data, traj.t[-1], y, traj.mode[-1]) == 0
     assert data.contact[0, CT_GAP] == pytest.approx(d1, rel=1e-3)
     assert abs(y[bx]) < 1e-12 and abs(y[x2]) < 1e-12  # nothing pushes sideways
     # early on it has not settled: the check above is not trivially met

@@ -32,7 +32,7 @@ import sympy as sp
 from sympy.physics import mechanics as me
 
 from handspring.engine.data import GEN_QDD, GEN_QFRC_TOTAL, make_data
-from handspring.engine.forward import forward, mass_matrix_and_forcing
+from handspring.engine.forward import forward_outlined, mass_matrix_and_forcing
 from handspring.spec import Body, CoordinateSpring, ModelSpec, Prismatic, Revolute, compile_model
 
 GRAVITY = (0.7, -9.5)  # m/s², deliberately not along -y
@@ -133,7 +133,7 @@ def engine_matrices(model, index, chain, q, u):
     y[order] = q
     y[[n + j for j in order]] = u
     data = make_data(model)
-    status = forward(model, data, 0.0, y, np.zeros(0, np.int64))
+    status = forward_outlined(model, data, 0.0, y, np.zeros(0, np.int64))
     assert status == 0
     qdd = np.array([data.gen[GEN_QDD, model.free_coord[j]] for j in order])  # articulated-body solve
     mass_matrix_and_forcing(model, data, n)

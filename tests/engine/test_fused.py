@@ -7,22 +7,27 @@
   passes through), the fused right-hand side equals the full tree's to 1e-10 relative, and a
   whole run takes the same steps and switches to a take-off state within 1e-10.
 * The output pass runs on the full tree: the histories of a fused run name every frame.
+* The tables are computed once per kinematics: a model that differs only in a force element
+  (contact stiffness) reuses them; one whose subtree moves differently (another trunk-flexion
+  table) gets its own, equal to a fresh tabulation.
 * A free chain whose two joints are prescribed fuses its last two links; the conservation laws of
   tests/engine/test_flight_conservation.py, independent of the engine, check that case.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
 from handspring.engine.data import make_data
-from handspring.engine.forward import rhs
-from handspring.engine.fused import FusedModel, fusable_subtrees, plain_model
+from handspring.engine.forward import rhs_outlined
+from handspring.engine.fused import FusedModel, cached_tabulate, fusable_subtrees, plain_model, tabulate
 from handspring.integrate.simulate import SimulationOptions, evaluate, run
 from handspring.models.landing import setup_landing
 from handspring.models.landing_parameters import default_landing_parameters
-from handspring.models.vault import build_spec, setup_vault
+from handspring.models.vault import DEFAULT_SMOOTHING_DEG, build_spec, setup_vault
 from handspring.models.vault_parameters import default_parameters
 from handspring.spec import compile_model
 from handspring.trials.vault_trial import load_vault_trial, resolve_trial
@@ -63,7 +68,7 @@ def test_fused_right_hand_side_equals_the_full_trees(vault):
     worst = 0.0
     for t, y, mode in zip(tr.t, tr.y, tr.mode):
         a, b = np.zeros_like(y), np.zeros_like(y)
-        assert rhs(fused, d_fused, t, y, mode, a) == 0 and rhs(full, d_full, t, y, mode, b) == 0
+        assert rhs_outlined(fused, d_fused, t, y, mode, a) == 0 and rhs_outlined(full, d_full, t, y, mode, b) == 0
         worst = max(worst, float(np.max(np.abs(a - b) / (1.0 + np.abs(b)))))
     assert worst < 1e-10
 
@@ -76,3 +81,25 @@ def test_fused_run_equals_the_full_trees(vault):
     np.testing.assert_allclose(a.y_final, b.y_final, rtol=1e-10, atol=1e-12)
     hist = evaluate(setup.model, a.t, a.y, a.mode, setup.gymnast_frames)
     assert np.all(np.isfinite(hist.frame_xy[:, setup.index.frames["shanks"]]))  # the output pass has every frame
+
+
+
+def test_tables_are_shared_by_models_with_the_same_kinematics(vault):
+    trial, setup = vault
+    params = default_parameters("two-state")
+    stiffer = params.model_copy(update={"contact": params.contact.model_copy(update={"stiffness": 2e5})})
+    flexion = params.gymnast.trunk_flexion
+    bent = params.model_copy(update={"gymnast": params.gymnast.model_copy(
+        update={"trunk_flexion": flexion.model_copy(update={"y": [v + 5.0 for v in flexion.y]})})})
+    smoothing = math.radians(DEFAULT_SMOOTHING_DEG)  # as setup_vault: few pieces
+    a, b, c = (compile_model(build_spec(trial, p, smoothing, None, None), fuse=False)[0]
+               for p in (params, stiffer, bent))
+    assert not np.array_equal(a.contact_f, b.contact_f) and not np.array_equal(a.pp_coefs, c.pp_coefs)
+    frames = fusable_subtrees(a)[0]
+    attach = int(setup.model.fused_i[0, 0])
+    table_a, table_b, table_c = (cached_tabulate(m, frames, attach) for m in (a, b, c))
+    assert table_a[1] is table_b[1] and table_c[1] is not table_a[1]
+    fresh = tabulate(c, frames, attach)
+    np.testing.assert_array_equal(table_c[0], fresh[0])
+    np.testing.assert_array_equal(table_c[1], fresh[1])
+    assert not table_a[1].flags.writeable

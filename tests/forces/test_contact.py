@@ -34,7 +34,7 @@ from handspring.engine.data import (
     GEN_QFRC_CONTACT,
     make_data,
 )
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.model import mode_size
 from handspring.spec import Body, ModelSpec, Planar, PointContact, Prismatic, Revolute, compile_model
 
@@ -46,7 +46,7 @@ def run(model, y, active, t=0.0):
     data = make_data(model)
     mode = np.zeros(mode_size(model), np.int64)
     mode[: model.n_contact] = active
-    status = forward(model, data, t, np.asarray(y, float), mode)
+    status = forward_outlined(model, data, t, np.asarray(y, float), mode)
     assert status == 0
     return data
 
@@ -411,7 +411,7 @@ def test_linear_contact_law():
     import numpy as np
 
     from handspring.engine.data import CT_FN, make_data
-    from handspring.engine.forward import forward
+    from handspring.engine.forward import forward_outlined
     from handspring.errors import InputError
     from handspring.spec import Body, ModelSpec, PointContact, Prismatic, compile_model
 
@@ -425,7 +425,7 @@ def test_linear_contact_law():
     model = build("linear")
     data = make_data(model)
     for d, v in ((-0.01, -1.0), (-0.01, 0.5), (-1e-6, -2.0), (-0.02, 5.0)):
-        forward(model, data, 0.0, np.array([0.0, d, 0.0, v]), np.array([1]))
+        forward_outlined(model, data, 0.0, np.array([0.0, d, 0.0, v]), np.array([1]))
         assert data.contact[0, CT_FN] == pytest.approx(max(0.0, -61080.0 * d - 350.0 * v), rel=1e-12, abs=1e-12)
     with pytest.raises(InputError, match="law"):
         build("hertz")
@@ -446,8 +446,8 @@ def test_active_contact_law_holds_at_the_located_onset(law_name):
     model = compile_model(spec)[0]
     data = make_data(model)
     for d in (1e-9, 0.0, -1e-9):
-        forward(model, data, 0.0, np.array([0.0, d, 0.0, -2.0]), np.array([1]))
+        forward_outlined(model, data, 0.0, np.array([0.0, d, 0.0, -2.0]), np.array([1]))
         expected = -61080.0 * d + (700.0 if law_name == "linear" else -350.0 * -2.0 * abs(d))
         assert data.contact[0, CT_FN] == pytest.approx(max(0.0, expected), rel=1e-12, abs=1e-12)
-        forward(model, data, 0.0, np.array([0.0, d, 0.0, -2.0]), np.array([0]))
+        forward_outlined(model, data, 0.0, np.array([0.0, d, 0.0, -2.0]), np.array([0]))
         assert data.contact[0, CT_FN] == 0.0

@@ -36,7 +36,7 @@ from handspring.engine.data import (
     GEN_QFRC_FRICTION,
     make_data,
 )
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.model import (
     FRICTION_STATE_FLIGHT,
     FRICTION_STATE_SLIDE,
@@ -75,7 +75,7 @@ def perp(v):
 
 def run(model, y, mode, t=0.0):
     data = make_data(model)
-    status = forward(model, data, t, np.asarray(y, float), np.asarray(mode, np.int64))
+    status = forward_outlined(model, data, t, np.asarray(y, float), np.asarray(mode, np.int64))
     assert status == 0
     return data
 

@@ -9,7 +9,7 @@ import pytest
 
 from handspring.actuators.torque_generator import max_voluntary_torque, parameter_row
 from handspring.engine.data import GEN_QDD, GEN_QFRC_ACTUATOR, make_data
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.errors import InputError
 from handspring.spec import Body, ModelSpec, Prismatic, Revolute, TorqueActuator, compile_model
 
@@ -36,7 +36,7 @@ def test_generalised_force_is_the_net_generator_torque(sign):
     data = make_data(model)
     rng = np.random.default_rng(5)
     for q, qd in zip(rng.uniform(-0.8, 0.8, 6), rng.uniform(-8, 8, 6), strict=True):
-        assert forward(model, data, 0.05, np.array([q, qd]), np.zeros(0, np.int64)) == 0
+        assert forward_outlined(model, data, 0.05, np.array([q, qd]), np.zeros(0, np.int64)) == 0
         theta = 150.0 + sign * math.degrees(q)
         omega = sign * math.degrees(qd)
         net = 2.0 * (0.6 * max_voluntary_torque(theta, omega, EXT) - 0.3 * max_voluntary_torque(theta, -omega, FLEX))
@@ -50,7 +50,7 @@ def test_activation_ramp_is_followed_in_time():
     data = make_data(model)
     full = max_voluntary_torque(180.0, 0.0, EXT)
     for t, a in ((0.05, 0.1), (0.15, 0.5), (0.3, 0.9)):
-        forward(model, data, t, np.zeros(2), np.zeros(0, np.int64))
+        forward_outlined(model, data, t, np.zeros(2), np.zeros(0, np.int64))
         assert data.gen[GEN_QFRC_ACTUATOR, 0] == pytest.approx(a * full, rel=1e-12)
 
 
@@ -61,7 +61,7 @@ def test_actuator_balances_gravity_statically():
     a = t_needed / max_voluntary_torque(180.0, 0.0, EXT)
     model = pendulum((a, 0.0, a, 0.1), (0.0, 0.0, 0.0, 0.1), multiplier=1.0, gravity=(0.0, -9.81))
     data = make_data(model)
-    assert forward(model, data, 0.0, np.zeros(2), np.zeros(0, np.int64)) == 0
+    assert forward_outlined(model, data, 0.0, np.zeros(2), np.zeros(0, np.int64)) == 0
     assert abs(data.gen[GEN_QDD, 0]) < 1e-12
 
 

@@ -5,7 +5,7 @@ the engine's kinematics: positions of the model's points are written out as
 explicit functions of the coordinates, Jacobians are taken by central finite
 differences of those positions, and rates by finite differences along q̇.
 
-The engine side is the compiled forward pass (``forward(model, data, t, y,
+The engine side is the compiled forward pass (``forward_outlined(model, data, t, y,
 mode)``); only its spring row ``data.gen[GEN_QFRC_SPRING][:n_free]`` is read.
 """
 
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from handspring.engine.data import GEN_QFRC_SPRING, make_data
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.model import mode_size
 from handspring.spec import (
     Body,
@@ -44,7 +44,7 @@ def spring_row(model, y, t=0.0):
     """Spring generalised forces over the free columns after a forward pass at (t, y)."""
     data = make_data(model)
     mode = np.zeros(mode_size(model), np.int64)
-    status = forward(model, data, t, np.asarray(y, float), mode)
+    status = forward_outlined(model, data, t, np.asarray(y, float), mode)
     assert status == 0
     return data.gen[GEN_QFRC_SPRING][: model.n_free].copy()
 
@@ -436,7 +436,7 @@ def test_cubic_term_of_the_coordinate_spring():
     import numpy as np
 
     from handspring.engine.data import GEN_QFRC_SPRING, make_data
-    from handspring.engine.forward import forward
+    from handspring.engine.forward import forward_outlined
     from handspring.spec import Body, CoordinateSpring, ModelSpec, Prismatic, compile_model
 
     spec = ModelSpec(gravity=(0.0, 0.0))
@@ -445,6 +445,6 @@ def test_cubic_term_of_the_coordinate_spring():
     model, _ = compile_model(spec)
     data = make_data(model)
     for u, v in ((0.011, 0.0), (-0.009, 0.0), (0.006, -0.4), (0.001, 0.3)):
-        forward(model, data, 0.0, np.array([u, v]), np.zeros(0, np.int64))
+        forward_outlined(model, data, 0.0, np.array([u, v]), np.zeros(0, np.int64))
         delta = u - 0.001
         assert data.gen[GEN_QFRC_SPRING, 0] == pytest.approx(-2.3e8 * delta**3 - 700.0 * v, rel=1e-13, abs=1e-12)

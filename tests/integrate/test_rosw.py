@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from handspring.engine.data import make_data
-from handspring.engine.forward import rhs
+from handspring.engine.forward import rhs_outlined
 from handspring.engine.model import mode_size
 from handspring.integrate.rosw import jacobian_fd, rosw_step
 from handspring.integrate.simulate import SimulationOptions, run
@@ -48,7 +48,7 @@ def fixed_rosw(sys_, n, t_end, refresh_every):
     y_new, err, ytmp, ftmp = np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)
     for k in range(n):
         t = k * h
-        assert rhs(model, data, t, y, mode, f0) == 0
+        assert rhs_outlined(model, data, t, y, mode, f0) == 0
         if k % refresh_every == 0:
             assert jacobian_fd(model, data, t, y, f0, mode, jac, ft, ytmp, ftmp) == 0
         assert rosw_step(model, data, t, y, h, mode, f0, jac, ft, lu, piv, K, y_new, err, ytmp, ftmp) == 0

@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 from handspring.engine.data import make_data
-from handspring.engine.forward import rhs
+from handspring.engine.forward import rhs_outlined
 from handspring.engine.model import mode_size
 from handspring.errors import InputError, SimulationError
 from handspring.integrate.rk import dp5_error_norm, dp5_step
@@ -180,7 +180,7 @@ def fixed_steps(oscillator, n, t_end):
     K = np.zeros((7, 2))
     y_new = np.zeros(2)
     ytmp = np.zeros(2)
-    assert rhs(model, data, 0.0, y, mode, K[0]) == 0
+    assert rhs_outlined(model, data, 0.0, y, mode, K[0]) == 0
     est = 0.0
     for k in range(n):
         assert dp5_step(model, data, k * h, y, h, mode, K, y_new, ytmp) == 0

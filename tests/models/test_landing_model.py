@@ -17,7 +17,7 @@ import pytest
 from handspring.actuators.activation import activation
 from handspring.actuators.series_elastic import stable_torque
 from handspring.engine.data import ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_OMEGA_EXTENSOR, CT_GAP, make_data
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import ACT_PLATEAU, ACTUATOR_AUX_ADR, PLATEAU_PEAK, PLATEAU_SLOPE
 from handspring.errors import InputError
@@ -63,7 +63,7 @@ def test_touchdown_state_reproduces_table_a7(vault):
     for joint in ("ankle", "knee", "hip", "shoulder", "elbow", "mp"):
         assert joint_angle_deg(joint, q[col(joint)]) == pytest.approx(getattr(ic, f"{joint}_deg"), abs=1e-9)
     data = make_data(s.model)
-    forward(s.model, data, 0.0, s.y0, s.mode0)
+    forward_outlined(s.model, data, 0.0, s.y0, s.mode0)
     frames = np.array([s.index.frames[b] for b in GYMNAST_BODIES])
     _, _, vx, vy, mass, _ = group_momentum(s.model, data, frames)
     d = travel_sign(vault)
@@ -85,7 +85,7 @@ def test_series_elastic_states_start_in_equilibrium():
     """At touchdown each SEC carries a(0)·T̃(θ_ce, θ̇): the contractile element moves with the joint."""
     s = setup_landing(P, "backward", 2)
     data = make_data(s.model)
-    forward(s.model, data, 0.0, s.y0, s.mode0)
+    forward_outlined(s.model, data, 0.0, s.y0, s.mode0)
     n = s.model.n_free
     for i, joint in enumerate(s.index.actuators):
         p = s.model.actuator_f[i]

@@ -28,7 +28,7 @@ import pytest
 
 from handspring.apparatus.landing_mat import MatLayers, add_landing_mat, interface_contacts
 from handspring.engine.data import CT_GAP, FR_ANGLE, FR_COS, FR_SIN, FR_X, FR_Y, make_data
-from handspring.engine.forward import forward, mass_matrix_and_forcing
+from handspring.engine.forward import forward_outlined, mass_matrix_and_forcing
 from handspring.engine.model import (
     CONTACT_DAMPING,
     CONTACT_STIFFNESS,
@@ -87,7 +87,7 @@ def initial_state(index):
 def energy_terms(model, t, y, mode):
     """(kinetic, gravitational, spring, contact) energy (J) at one sample."""
     data = make_data(model)
-    assert forward(model, data, t, y, mode) == 0
+    assert forward_outlined(model, data, t, y, mode) == 0
     mass_matrix_and_forcing(model, data, model.n_free)
     n = model.n_free
     qd = y[n:2 * n]
@@ -198,7 +198,7 @@ def test_wobbling_mass_rotates_with_its_host_by_default():
     assert index.springs == ("host_spring", "wob_x_coupling", "wob_y_coupling")
     data = make_data(model)
     for phi in (-2.0, -0.3, 0.0, 0.7, 3.0):
-        assert forward(model, data, 0.0, np.array([phi, 0.0, 0.0, 1.5, 0.0, 0.0]), np.zeros(0, np.int64)) == 0
+        assert forward_outlined(model, data, 0.0, np.array([phi, 0.0, 0.0, 1.5, 0.0, 0.0]), np.zeros(0, np.int64)) == 0
         assert data.frame[index.frames["wob"], FR_ANGLE] == pytest.approx(phi, abs=1e-15)
         assert data.frame[index.frames["wob"], FR_ANGLE] == data.frame[index.frames["host"], FR_ANGLE]
     phi0 = 0.2
@@ -236,5 +236,5 @@ def test_wobbling_mass_rotates_on_its_own_spring_when_given_one():
     np.testing.assert_allclose(rel, phi0 * np.cos(big_omega * traj.t), rtol=0.0, atol=1e-7)
     np.testing.assert_allclose(host, -WOBBLE_INERTIA / (HOST_INERTIA + WOBBLE_INERTIA) * (rel - phi0), atol=1e-7)
     data = make_data(model)
-    forward(model, data, 0.0, y0, np.zeros(0, np.int64))
+    forward_outlined(model, data, 0.0, y0, np.zeros(0, np.int64))
     assert data.frame[index.frames["wob"], FR_ANGLE] == pytest.approx(phi0, abs=1e-15)  # host at 0, wobble at φ0

@@ -169,6 +169,13 @@ def forward(model, data, t, y, mode):
 def rhs(model, data, t, y, mode, dydt):
     """dy/dt into ``dydt``; returns the status of :func:`forward`."""
     status = forward(model, data, t, y, mode)
+    state_rates(model, data, y, mode, dydt)
+    return status
+
+
+@kernel(inline=True)
+def state_rates(model, data, y, mode, dydt):
+    """dy/dt from the state and the accelerations :func:`forward` left in ``data``."""
     n = model.n_free
     for j in range(n):
         dydt[j] = y[n + j]
@@ -179,4 +186,21 @@ def rhs(model, data, t, y, mode, dydt):
         lcol = locked_column(model, mode, r)
         if lcol >= 0:
             dydt[lcol] = 0.0
+
+
+# One outlined copy of each per model type, for the call sites off the integrator's hot path
+# (events, switches, the first step, the implicit method): every inlined call
+# site is another copy of the whole right-hand side for numba and LLVM to compile, and the
+# copies made most of the first compile. Only the explicit step's stage loop inlines ``rhs``.
+@kernel
+def forward_outlined(model, data, t, y, mode):
+    """:func:`forward` as a call (not inlined)."""
+    return forward(model, data, t, y, mode)
+
+
+@kernel
+def rhs_outlined(model, data, t, y, mode, dydt):
+    """:func:`rhs` as a call (not inlined), through :func:`forward_outlined`'s copy of the stages."""
+    status = forward_outlined(model, data, t, y, mode)
+    state_rates(model, data, y, mode, dydt)
     return status

@@ -40,6 +40,8 @@ kernels are the same as without this module.
 
 from __future__ import annotations
 
+import hashlib
+from collections import OrderedDict
 from typing import NamedTuple
 
 import numpy as np
@@ -99,6 +101,9 @@ MIN_PIECE = 1e-9  # s: a piece this short is kept whatever its error (a kink of 
 TIME_TOL = 1e-9  # s, as the drivers' range check
 _CHEBYSHEV = 0.5 + 0.5 * np.cos(np.pi * (2 * np.arange(6) + 1) / 12)[::-1]  # nodes in [0, 1]
 _CHECKS = np.concatenate([[0.0], 0.5 * (_CHEBYSHEV[1:] + _CHEBYSHEV[:-1]), [1.0]])
+_NODES = np.concatenate([_CHEBYSHEV, _CHECKS])  # the 13 samples of a piece, fit nodes first
+_FIT_MATRIX = np.linalg.inv(np.vander(_CHEBYSHEV, 6, increasing=True))  # samples -> scaled coefficients
+_CHECK_VANDER = np.vander(_CHECKS, 6, increasing=True)
 
 
 # --------------------------------------------------------------------------------------------- kernels
@@ -362,37 +367,69 @@ def _composite(model: Model, frames, snap) -> np.ndarray:
     return out
 
 
-def _fit(values, width):
-    """Coefficients (9, 6), ascending powers of t - start, through the six Chebyshev samples."""
-    vander = np.vander(_CHEBYSHEV, 6, increasing=True)
-    coefs = np.linalg.solve(vander, values)  # (6, 9) in powers of (t - start) / width
-    return (coefs / width ** np.arange(6)[:, None]).T
+def _fit(values, widths):
+    """Coefficients (pieces, 9, 6), ascending powers of t - start, through each piece's six
+    Chebyshev samples ``values`` (pieces, 6, 9); also the fits at the seven check points."""
+    scaled = np.einsum("ij,pjf->pif", _FIT_MATRIX, values)  # powers of (t - start) / width
+    fitted = np.einsum("ij,pjf->pif", _CHECK_VANDER, scaled)
+    coefs = scaled / widths[:, None, None] ** np.arange(6)[None, :, None]
+    return coefs.transpose(0, 2, 1), fitted
 
 
 def tabulate(model: Model, frames, attach: int) -> tuple[np.ndarray, np.ndarray]:
     """(breaks, coefs (pieces, 9, 6)) of the subtree's functions over its drivers' range."""
     knots = _knots(model, frames)
-    pending = list(zip(knots[:-1], knots[1:]))
+    pending = np.stack([knots[:-1], knots[1:]], -1)
     done, scale = [], None
-    while pending:
-        times = np.concatenate([np.concatenate([a + (b - a) * _CHEBYSHEV, a + (b - a) * _CHECKS]) for a, b in pending])
+    while pending.size:
+        a, widths = pending[:, 0], pending[:, 1] - pending[:, 0]
+        times = (a[:, None] + widths[:, None] * _NODES[None, :]).ravel()
         samples = composite_samples(model, frames, attach, times).reshape(len(pending), 13, FUSED_FUNCTIONS)
         if scale is None:
             scale = np.abs(samples).reshape(-1, FUSED_FUNCTIONS).max(0) + 1e-300
-        split = []
-        for (a, b), sample in zip(pending, samples):
-            coefs = _fit(sample[:6], b - a)
-            dt = (b - a) * _CHECKS
-            fitted = np.array([np.polyval(row[::-1], dt) for row in coefs]).T
-            if np.all(np.abs(fitted - sample[6:]) <= FUSION_TOL * scale) or b - a <= MIN_PIECE:
-                done.append((a, b, coefs))
-            else:
-                mid = 0.5 * (a + b)
-                split += [(a, mid), (mid, b)]
-        pending = split
+        coefs, fitted = _fit(samples[:, :6], widths)
+        ok = np.all(np.abs(fitted - samples[:, 6:]) <= FUSION_TOL * scale, axis=(1, 2)) | (widths <= MIN_PIECE)
+        done += list(zip(pending[ok, 0], pending[ok, 1], coefs[ok]))
+        split = pending[~ok]
+        mid = split.mean(1)
+        pending = np.concatenate([np.stack([split[:, 0], mid], -1), np.stack([mid, split[:, 1]], -1)])
     done.sort(key=lambda piece: piece[0])
     breaks = np.array([piece[0] for piece in done] + [done[-1][1]])
     return breaks, np.array([piece[2] for piece in done])
+
+
+# The fields the subtree's kinematics reads: models that differ only in their force elements
+# (every parameter set of a vault match) share one table.
+_KINEMATIC_FIELDS = ("frame_i", "frame_f", "free_coord", "frame_ancestors", "frame_depth", "driver_i",
+                     "driver_order", "pp_breaks", "pp_coefs")
+_TABLE_CACHE: OrderedDict = OrderedDict()
+TABLE_CACHE_SIZE = 64  # tables kept per process (a few hundred kB at most)
+
+
+def _table_key(model: Model, frames, attach: int) -> bytes:
+    digest = hashlib.sha1(np.asarray([attach, *frames], np.int64).tobytes())
+    for name in _KINEMATIC_FIELDS:
+        a = np.ascontiguousarray(getattr(model, name))
+        digest.update(str((name, a.dtype.str, a.shape)).encode())
+        digest.update(a.tobytes())
+    return digest.digest()
+
+
+def cached_tabulate(model: Model, frames, attach: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`tabulate`, remembered per process for the same kinematics (least recently used
+    tables dropped beyond ``TABLE_CACHE_SIZE``). The arrays returned are read-only."""
+    key = _table_key(model, frames, attach)
+    table = _TABLE_CACHE.get(key)
+    if table is None:
+        table = tabulate(model, frames, attach)
+        for a in table:
+            a.flags.writeable = False
+        _TABLE_CACHE[key] = table
+        if len(_TABLE_CACHE) > TABLE_CACHE_SIZE:
+            _TABLE_CACHE.popitem(last=False)
+    else:
+        _TABLE_CACHE.move_to_end(key)
+    return table
 
 
 def fuse_prescribed_subtrees(model: Model):
@@ -406,7 +443,7 @@ def fuse_prescribed_subtrees(model: Model):
     n_breaks, n_coefs = model.pp_breaks.size, model.pp_coefs.shape[0]
     for z, frames in enumerate(subtrees):
         attach = int(model.frame_i[frames[0], FRAME_PARENT])
-        breaks, coefs = tabulate(model, frames, attach)
+        breaks, coefs = cached_tabulate(model, frames, attach)
         frame_fused[frames] = z
         rows.append((attach, frames[0], n_breaks, n_coefs, coefs.shape[0]))
         mass_row = np.zeros((1, 6))

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from handspring.engine.articulated import articulated_solve
 from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, FRI_VT, GEN_QFRC_TOTAL, GEN_SOLVE
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.jit import kernel
 from handspring.engine.model import (
     FRAME_FREE_INDEX,
@@ -152,7 +152,7 @@ def try_stick(model, data, t, y, mode, r, y_try, mode_try):
     evaluated at (t, y_try) in stick mode.
     """
     n = model.n_free
-    status = forward(model, data, t, y, mode)
+    status = forward_outlined(model, data, t, y, mode)
     if status != 0:
         return False, 0.0, 0.0, status
     lcol = model.frame_i[model.friction_i[r, FRICTION_LOCK_COORD], FRAME_FREE_INDEX]
@@ -171,7 +171,7 @@ def try_stick(model, data, t, y, mode, r, y_try, mode_try):
     for i in range(mode.shape[0]):
         mode_try[i] = mode[i]
     mode_try[model.n_contact + r] = FRICTION_STATE_STICK
-    status = forward(model, data, t, y_try, mode_try)
+    status = forward_outlined(model, data, t, y_try, mode_try)
     hold = data.friction[r, FRI_HOLD]
     fn_sum = data.friction[r, FRI_FN_SUM]
     admissible = fn_sum > 0.0 and abs(hold) <= model.friction_f[r, FRICTION_MU_S] * fn_sum
@@ -208,7 +208,7 @@ def engage_friction(model, data, t, y, mode, r, log, y_try, mode_try):
     log_t, log_i, log_v, counters = log
     nc = model.n_contact
     nr = model.n_friction
-    status = forward(model, data, t, y, mode)
+    status = forward_outlined(model, data, t, y, mode)
     vt = data.friction[r, FRI_VT]
     new = FRICTION_STATE_SLIDE
     direction = sign(vt)
@@ -270,7 +270,7 @@ def friction_event(model, data, t, y, mode, r, secondary, log, y_try, mode_try):
     nc = model.n_contact
     nr = model.n_friction
     state = mode[nc + r]
-    status = forward(model, data, t, y, mode)
+    status = forward_outlined(model, data, t, y, mode)
     if status != 0:
         return status
     kind = 0

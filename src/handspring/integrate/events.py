@@ -7,7 +7,7 @@ defaults to 1e-12 s.
 
 from __future__ import annotations
 
-from handspring.engine.forward import rhs
+from handspring.engine.forward import rhs_outlined
 from handspring.engine.jit import kernel
 from handspring.engine.modes import event_values
 from handspring.integrate.steppers import dense_eval
@@ -17,7 +17,7 @@ from handspring.integrate.steppers import dense_eval
 def event_at(method, model, data, t, y_old, y_end, K, h, theta, mode, e, ytmp, ftmp, g):
     """g_e at t + θh on the dense output of the step (one RHS evaluation)."""
     dense_eval(method, y_old, y_end, K, h, theta, ytmp)
-    rhs(model, data, t + theta * h, ytmp, mode, ftmp)
+    rhs_outlined(model, data, t + theta * h, ytmp, mode, ftmp)
     event_values(model, data, mode, g)
     return g[e]
 

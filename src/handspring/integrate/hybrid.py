@@ -10,7 +10,7 @@ first stage, so no step straddles a discontinuity.
 
 from __future__ import annotations
 
-from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs
+from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs_outlined
 from handspring.engine.jit import copy_into, kernel
 from handspring.engine.modes import apply_event, event_values, mode_consistent
 from handspring.integrate.events import locate_root
@@ -89,7 +89,7 @@ def integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max
         copy_into(y_out[out_i], y0)
         copy_into(mode_out[out_i], mode0)
         out_i += 1
-    status = rhs(model, data, t, y, mode, K[0])
+    status = rhs_outlined(model, data, t, y, mode, K[0])
     counters[2] += 1
     if status != 0:
         return status, END_TIME, t
@@ -171,7 +171,7 @@ def integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max
         if terminal:
             end = END_TERMINAL_EVENT
             break
-        st = rhs(model, data, t, y, mode, K[0])
+        st = rhs_outlined(model, data, t, y, mode, K[0])
         counters[2] += 1
         if st != 0:
             status = st

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from handspring.engine.forward import rhs
+from handspring.engine.forward import rhs, rhs_outlined
 from handspring.engine.jit import kernel
 from handspring.integrate.tableau import DP5_A, DP5_B, DP5_C, DP5_E, DP5_P
 
@@ -35,23 +35,22 @@ def dp5_step(model, data, t, y, h, mode, K, y_new, ytmp):
     Fills K[1:7] and y_new; returns the first non-zero RHS status. The stage
     sums run stage by stage over the whole state (y + Σ_j (h·a_sj)·K_j), not
     state by state over the stages, so each is a contiguous, vectorised loop.
+    Stage 6 is the step's end, y_new (FSAL). The right-hand side has one call
+    site, inlined: each site would be another copy of it to compile.
     """
     n = y.shape[0]
-    for s in range(1, 6):
-        a0 = h * DP5_A[s, 0]
+    for s in range(1, 7):
+        last = s == 6
+        dst = y_new if last else ytmp
+        a0 = h * (DP5_B[0] if last else DP5_A[s, 0])
         for i in range(n):
-            ytmp[i] = y[i] + a0 * K[0, i]
-        for j in range(1, s):
-            _axpy(h * DP5_A[s, j], K[j], ytmp)
-        status = rhs(model, data, t + DP5_C[s] * h, ytmp, mode, K[s])
+            dst[i] = y[i] + a0 * K[0, i]
+        for j in range(2 if last else 1, s):  # DP5_B[1] = 0
+            _axpy(h * (DP5_B[j] if last else DP5_A[s, j]), K[j], dst)
+        status = rhs(model, data, t + (h if last else DP5_C[s] * h), dst, mode, K[s])
         if status != 0:
             return status
-    b0 = h * DP5_B[0]
-    for i in range(n):
-        y_new[i] = y[i] + b0 * K[0, i]
-    for j in range(2, 6):  # DP5_B[1] = 0
-        _axpy(h * DP5_B[j], K[j], y_new)
-    return rhs(model, data, t + h, y_new, mode, K[6])
+    return 0
 
 
 @kernel
@@ -102,7 +101,7 @@ def initial_step(model, data, t, y, f0, mode, direction_h_max, rtol, atol, ytmp,
     h0 = min(h0, direction_h_max)
     for i in range(n):
         ytmp[i] = y[i] + h0 * f0[i]
-    status = rhs(model, data, t + h0, ytmp, mode, f1)
+    status = rhs_outlined(model, data, t + h0, ytmp, mode, f1)
     if status != 0:
         return h0
     d2 = 0.0

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from handspring.engine.forward import rhs
+from handspring.engine.forward import rhs_outlined
 from handspring.engine.jit import kernel
 
 ROSW_GAMMA = 4.3586652150845900e-01
@@ -115,13 +115,13 @@ def jacobian_fd(model, data, t, y, f0, mode, jac, ft, ytmp, ftmp):
             ytmp[i] = y[i]
         delta = 1.5e-8 * max(abs(y[j]), 1e-3)
         ytmp[j] = y[j] + delta
-        status = rhs(model, data, t, ytmp, mode, ftmp)
+        status = rhs_outlined(model, data, t, ytmp, mode, ftmp)
         if status != 0:
             return status
         for i in range(n):
             jac[i, j] = (ftmp[i] - f0[i]) / delta
     dt = 1.5e-8 * max(abs(t), 1e-3)
-    status = rhs(model, data, t + dt, y, mode, ftmp)
+    status = rhs_outlined(model, data, t + dt, y, mode, ftmp)
     for i in range(n):
         ft[i] = (ftmp[i] - f0[i]) / dt
     return status
@@ -150,7 +150,7 @@ def rosw_step(model, data, t, y, h, mode, f0, jac, ft, lu, piv, K, y_new, err, y
                 for j in range(s):
                     acc += ROSW_A[s, j] * K[j, i]
                 ytmp[i] = y[i] + acc
-            status = rhs(model, data, t + ROSW_C[s] * h, ytmp, mode, ftmp)
+            status = rhs_outlined(model, data, t + ROSW_C[s] * h, ytmp, mode, ftmp)
             if status != 0:
                 return status
         # right-hand side: h f + h J Σ g_sj k_j + γ_s h² f_t

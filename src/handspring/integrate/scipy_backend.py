@@ -1,7 +1,7 @@
 """Reference backend: the same hybrid system driven by ``scipy.integrate.solve_ivp``.
 
 "SciPy's best case": the right-hand side and the event functions are the
-*compiled* kernels (:func:`~handspring.engine.forward.rhs`,
+*compiled* kernels (:func:`~handspring.engine.forward.rhs_outlined`, the same stages the compiled loop inlines,
 :func:`~handspring.engine.modes.event_values`), the switches are the compiled
 :func:`~handspring.engine.modes.apply_event`; only the integrator (step-size
 control, event detection and root location) runs at Python level, one
@@ -43,7 +43,7 @@ import numpy as np
 from scipy.integrate import DOP853, RK23, RK45, solve_ivp
 
 from handspring.engine.data import make_data
-from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs
+from handspring.engine.forward import STATUS_PENETRATION, STATUS_SINGULAR_MASS, rhs_outlined
 from handspring.engine.model import Model
 from handspring.engine.modes import LOG_KIND_NAMES, apply_event, event_values
 from handspring.errors import InputError, SimulationError
@@ -148,7 +148,7 @@ def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: Simulat
     dydt = np.zeros_like(y0)
 
     def f(t, y):
-        status = rhs(model, data, t, y, mode, dydt)
+        status = rhs_outlined(model, data, t, y, mode, dydt)
         if status != 0:
             if status in TRIAL_STAGE_REJECTS and not (t == seg["t"] and np.array_equal(y, seg["y"])):
                 last["t"] = np.nan
@@ -163,7 +163,7 @@ def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: Simulat
         if t == cache["t"] and (y is cache["y"] or np.array_equal(y, cache["y"])):
             return cache["g"]
         if not (t == last["t"] and np.array_equal(y, last["y"])):
-            status = rhs(model, data, t, y, mode, dydt)
+            status = rhs_outlined(model, data, t, y, mode, dydt)
             n_rhs_events[0] += 1
             if status not in (0, STATUS_PENETRATION):  # the compiled root finder ignores statuses
                 _raise_status(status, t, int(data.status[1]), index, options)

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from handspring.engine.data import CT_GAP, FRI_FN_SUM, FRI_HOLD, make_data, reset_data
-from handspring.engine.forward import forward
+from handspring.engine.forward import forward_outlined
 from handspring.engine.fused import plain_model
 from handspring.engine.model import (
     FRICTION_KIND,
@@ -117,7 +117,7 @@ def check_initial_mode(model: Model, data, t0: float, y0, mode0, index=None) -> 
     crossings, so an inconsistent start would never be corrected): an inactive
     contact already in penetration, an active one clear of its surface, or
     stiction whose holding force exceeds μ_s ΣR_n."""
-    status = forward(model, data, float(t0), y0, mode0)
+    status = forward_outlined(model, data, float(t0), y0, mode0)
     if status != 0:
         _raise_status(status, t0, int(data.status[1]), index, SimulationOptions())
 

@@ -12,7 +12,7 @@ dense output treat them alike.
 
 from __future__ import annotations
 
-from handspring.engine.forward import rhs
+from handspring.engine.forward import rhs_outlined
 from handspring.engine.jit import kernel
 from handspring.integrate.rk import ERROR_EXPONENT as DP5_EXPONENT
 from handspring.integrate.rk import MAX_FACTOR, MIN_FACTOR, SAFETY, dp5_dense, dp5_error_norm, dp5_step
@@ -42,7 +42,7 @@ def take_step(method, model, data, t, y, h, mode, K, y_new, ytmp, work, mats, pi
                        ytmp, work[2])
     if status != 0:
         return status, 0.0, 3
-    status = rhs(model, data, t + h, y_new, mode, K[6])
+    status = rhs_outlined(model, data, t + h, y_new, mode, K[6])
     if status != 0:
         return status, 0.0, 4
     return 0, rosw_error_norm(work[1], y, y_new, rtol, atol), 4
