@@ -1,7 +1,8 @@
 """Reference backend: the same hybrid system driven by ``scipy.integrate.solve_ivp``.
 
 "SciPy's best case": the right-hand side and the event functions are the
-*compiled* kernels (:func:`~handspring.engine.forward.rhs_outlined`, the same stages the compiled loop inlines,
+*compiled* kernels (:func:`~handspring.engine.forward.rhs_outlined`, the
+stages the compiled loop inlines, and
 :func:`~handspring.engine.modes.event_values`), the switches are the compiled
 :func:`~handspring.engine.modes.apply_event`; only the integrator (step-size
 control, event detection and root location) runs at Python level, one
