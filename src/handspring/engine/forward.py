@@ -191,7 +191,8 @@ def state_rates(model, data, y, mode, dydt):
 # One outlined copy of each per model type, for the call sites off the integrator's hot path
 # (events, switches, the first step, the implicit method): every inlined call
 # site is another copy of the whole right-hand side for numba and LLVM to compile, and the
-# copies made most of the first compile. Only the explicit step's stage loop inlines ``rhs``.
+# copies made most of the first compile. Only the explicit step's stage loop and the output
+# pass's loop over the samples inline the stages.
 @kernel
 def forward_outlined(model, data, t, y, mode):
     """:func:`forward` as a call (not inlined)."""
