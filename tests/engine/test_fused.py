@@ -83,7 +83,6 @@ def test_fused_run_equals_the_full_trees(vault):
     assert np.all(np.isfinite(hist.frame_xy[:, setup.index.frames["shanks"]]))  # the output pass has every frame
 
 
-
 def test_tables_are_shared_by_models_with_the_same_kinematics(vault):
     trial, setup = vault
     params = default_parameters("two-state")
