@@ -144,7 +144,9 @@ def mark_locked(model, data, mode):
             data.lock[model.friction_i[r, FRICTION_LOCK_COORD]] = r
 
 
-@kernel
+# Inlined: as a call, LLVM kept it out of line in the fused vault's forward pass, and passing
+# the Model and Data arrays cost ~0.1 µs of a 0.79 µs RHS (vault contact 3.97 -> 3.47 ms).
+@kernel(inline=True)
 def articulated_solve(model, data, tau, mode, with_bias, qdd):
     """Free-column accelerations of M q̈ = τ - h + Q_g (``with_bias``) or M q̈ = τ.
 
