@@ -9,7 +9,8 @@
 * The output pass runs on the full tree: the histories of a fused run name every frame.
 * The tables are computed once per kinematics: a model that differs only in a force element
   (contact stiffness) reuses them; one whose subtree moves differently (another trunk-flexion
-  table) gets its own, equal to a fresh tabulation.
+  table) gets its own, equal to a fresh tabulation; threads asking while the cache evicts get
+  their own model's table.
 * A free chain whose two joints are prescribed fuses its last two links; the conservation laws of
   tests/engine/test_flight_conservation.py, independent of the engine, check that case.
 """
@@ -17,6 +18,7 @@
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -102,3 +104,43 @@ def test_tables_are_shared_by_models_with_the_same_kinematics(vault):
     np.testing.assert_array_equal(table_c[0], fresh[0])
     np.testing.assert_array_equal(table_c[1], fresh[1])
     assert not table_a[1].flags.writeable
+
+
+def test_table_cache_serves_threads_while_it_evicts(vault, monkeypatch):
+    """Four threads ask for three kinematics in turn while the cache holds only two (every
+    request may evict another thread's table): no error, and every answer equals a fresh
+    tabulation of its own model."""
+    import handspring.engine.fused as fused
+
+    trial, setup = vault
+    params = default_parameters("two-state")
+    flexion = params.gymnast.trunk_flexion
+    smoothing = math.radians(DEFAULT_SMOOTHING_DEG)
+    models = []
+    for shift in (0.0, 3.0, 6.0):
+        p = params.model_copy(update={"gymnast": params.gymnast.model_copy(
+            update={"trunk_flexion": flexion.model_copy(update={"y": [v + shift for v in flexion.y]})})})
+        models.append(compile_model(build_spec(trial, p, smoothing, None, None), fuse=False)[0])
+    frames = fusable_subtrees(models[0])[0]
+    attach = int(setup.model.fused_i[0, 0])
+    fresh = [tabulate(m, frames, attach)[1] for m in models]
+    monkeypatch.setattr(fused, "TABLE_CACHE_SIZE", 2)
+    monkeypatch.setattr(fused, "_TABLE_CACHE", type(fused._TABLE_CACHE)())
+    errors, wrong = [], []
+
+    def ask(offset):
+        try:
+            for i in range(12):
+                k = (i + offset) % 3
+                if not np.array_equal(fused.cached_tabulate(models[k], frames, attach)[1], fresh[k]):
+                    wrong.append(k)
+        except Exception as exc:  # noqa: BLE001 - any failure in a thread fails the test
+            errors.append(exc)
+
+    threads = [threading.Thread(target=ask, args=(n,)) for n in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == [] and wrong == []
+    assert len(fused._TABLE_CACHE) <= 2

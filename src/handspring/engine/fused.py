@@ -41,6 +41,7 @@ kernels are the same as without this module.
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from typing import NamedTuple
 
@@ -403,6 +404,7 @@ def tabulate(model: Model, frames, attach: int) -> tuple[np.ndarray, np.ndarray]
 _KINEMATIC_FIELDS = ("frame_i", "frame_f", "free_coord", "frame_ancestors", "frame_depth", "driver_i",
                      "driver_order", "pp_breaks", "pp_coefs")
 _TABLE_CACHE: OrderedDict = OrderedDict()
+_TABLE_LOCK = threading.Lock()
 TABLE_CACHE_SIZE = 64  # tables kept per process (a few hundred kB at most)
 
 
@@ -417,18 +419,21 @@ def _table_key(model: Model, frames, attach: int) -> bytes:
 
 def cached_tabulate(model: Model, frames, attach: int) -> tuple[np.ndarray, np.ndarray]:
     """:func:`tabulate`, remembered per process for the same kinematics (least recently used
-    tables dropped beyond ``TABLE_CACHE_SIZE``). The arrays returned are read-only."""
+    tables dropped beyond ``TABLE_CACHE_SIZE``; safe from several threads, as a Dask worker's).
+    The arrays returned are read-only."""
     key = _table_key(model, frames, attach)
-    table = _TABLE_CACHE.get(key)
-    if table is None:
-        table = tabulate(model, frames, attach)
-        for a in table:
-            a.flags.writeable = False
+    with _TABLE_LOCK:
+        table = _TABLE_CACHE.get(key)
+        if table is not None:
+            _TABLE_CACHE.move_to_end(key)
+            return table
+    table = tabulate(model, frames, attach)  # outside the lock: two threads may both compute it
+    for a in table:
+        a.flags.writeable = False
+    with _TABLE_LOCK:
         _TABLE_CACHE[key] = table
         if len(_TABLE_CACHE) > TABLE_CACHE_SIZE:
             _TABLE_CACHE.popitem(last=False)
-    else:
-        _TABLE_CACHE.move_to_end(key)
     return table
 
 
