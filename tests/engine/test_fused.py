@@ -85,16 +85,23 @@ def test_fused_run_equals_the_full_trees(vault):
     assert np.all(np.isfinite(hist.frame_xy[:, setup.index.frames["shanks"]]))  # the output pass has every frame
 
 
+def _bent(params, shift_deg):
+    """``params`` with the trunk-flexion table shifted by ``shift_deg``: the subtree moves differently."""
+    flexion = params.gymnast.trunk_flexion
+    return params.model_copy(update={"gymnast": params.gymnast.model_copy(
+        update={"trunk_flexion": flexion.model_copy(update={"y": [v + shift_deg for v in flexion.y]})})})
+
+
+def _unfused(trial, params):
+    smoothing = math.radians(DEFAULT_SMOOTHING_DEG)  # as setup_vault: few pieces
+    return compile_model(build_spec(trial, params, smoothing, None, None), fuse=False)[0]
+
+
 def test_tables_are_shared_by_models_with_the_same_kinematics(vault):
     trial, setup = vault
     params = default_parameters("two-state")
     stiffer = params.model_copy(update={"contact": params.contact.model_copy(update={"stiffness": 2e5})})
-    flexion = params.gymnast.trunk_flexion
-    bent = params.model_copy(update={"gymnast": params.gymnast.model_copy(
-        update={"trunk_flexion": flexion.model_copy(update={"y": [v + 5.0 for v in flexion.y]})})})
-    smoothing = math.radians(DEFAULT_SMOOTHING_DEG)  # as setup_vault: few pieces
-    a, b, c = (compile_model(build_spec(trial, p, smoothing, None, None), fuse=False)[0]
-               for p in (params, stiffer, bent))
+    a, b, c = (_unfused(trial, p) for p in (params, stiffer, _bent(params, 5.0)))
     assert not np.array_equal(a.contact_f, b.contact_f) and not np.array_equal(a.pp_coefs, c.pp_coefs)
     frames = fusable_subtrees(a)[0]
     attach = int(setup.model.fused_i[0, 0])
@@ -114,13 +121,7 @@ def test_table_cache_serves_threads_while_it_evicts(vault, monkeypatch):
 
     trial, setup = vault
     params = default_parameters("two-state")
-    flexion = params.gymnast.trunk_flexion
-    smoothing = math.radians(DEFAULT_SMOOTHING_DEG)
-    models = []
-    for shift in (0.0, 3.0, 6.0):
-        p = params.model_copy(update={"gymnast": params.gymnast.model_copy(
-            update={"trunk_flexion": flexion.model_copy(update={"y": [v + shift for v in flexion.y]})})})
-        models.append(compile_model(build_spec(trial, p, smoothing, None, None), fuse=False)[0])
+    models = [_unfused(trial, _bent(params, shift)) for shift in (0.0, 3.0, 6.0)]
     frames = fusable_subtrees(models[0])[0]
     attach = int(setup.model.fused_i[0, 0])
     fresh = [tabulate(m, frames, attach)[1] for m in models]
