@@ -131,8 +131,13 @@ def test_started_workers_warm_up_and_compute_components(tmp_path):
     assert SerialEvaluator(Sphere(CENTRE)).components(SPACE.start)["pid"] == os.getpid()
 
 
+def _profiler_running(dask_worker):
+    return dask_worker.periodic_callbacks["profile"].is_running()
+
+
 def test_dask_local_cluster_equals_local_run(tmp_path):
-    """A GA run on a Dask LocalCluster (2 worker processes) gives the journal of an in-process run."""
+    """A GA run on a Dask LocalCluster (2 worker processes) gives the journal of an in-process run;
+    the workers' statistical profiler is paused during the run and running again after it."""
     from distributed import Client, LocalCluster
 
     local = run_match(Sphere(CENTRE), SPACE, "ga", SerialEvaluator(Sphere(CENTRE)), tmp_path / "local", seed=5,
@@ -140,8 +145,11 @@ def test_dask_local_cluster_equals_local_run(tmp_path):
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         evaluator = DaskEvaluator(Sphere(CENTRE), client=client)
+        assert set(client.run(_profiler_running).values()) == {False}  # paused while the evaluator is open
         dask = run_match(Sphere(CENTRE), SPACE, "ga", evaluator, tmp_path / "dask", seed=5, generations=4,
                          population=12, progress=False)
+        evaluator.close()
+        assert set(client.run(_profiler_running).values()) == {True}  # running again
     assert dask.score == local.score
     np.testing.assert_array_equal(np.load(tmp_path / "local" / "journal.npz")["f"],
                                   np.load(tmp_path / "dask" / "journal.npz")["f"])

@@ -166,10 +166,34 @@ class LocalEvaluator:
             self._pool = None
 
 
-class DaskEvaluator:
-    """Scores on a Dask cluster: ``address`` of a scheduler, or an existing ``client``."""
+_PROFILER_CALLBACKS = ("profile", "profile-cycle")
 
-    def __init__(self, objective, address: str | None = None, client=None, retries: int = 3, timeout: float = 10.0):
+
+def _set_profiler(running: bool, dask_worker=None) -> bool:
+    """Start or stop a Dask worker's statistical profiler (it samples every thread's stack every
+    10 ms for the dashboard); returns whether it was running before."""
+    callbacks = [dask_worker.periodic_callbacks.get(name) for name in _PROFILER_CALLBACKS]
+    callbacks = [pc for pc in callbacks if pc is not None]
+    was_running = any(pc.is_running() for pc in callbacks)
+    for pc in callbacks:
+        if running:
+            pc.start()
+        else:
+            pc.stop()
+    return was_running
+
+
+class DaskEvaluator:
+    """Scores on a Dask cluster: ``address`` of a scheduler, or an existing ``client``.
+
+    ``pause_profiler``: stop the workers' statistical profiler while this evaluator is open, and
+    start it again at :meth:`close` on the workers where it ran. Its stack sampling took about 5 %
+    of a vault batch's time on a 2-core machine (docs/performance.md, "Matching"); the dashboard's
+    profile page is empty meanwhile.
+    """
+
+    def __init__(self, objective, address: str | None = None, client=None, retries: int = 3, timeout: float = 10.0,
+                 pause_profiler: bool = True):
         try:
             from distributed import Client
         except ImportError as exc:  # pragma: no cover - dependency declared
@@ -192,6 +216,7 @@ class DaskEvaluator:
         # died depends on nothing that died with it; workers keep one prepared copy per key
         self._objective = objective
         self._key = objective_key(objective)
+        self._paused = self.client.run(_set_profiler, False, on_error="ignore") if pause_profiler else {}
 
     def __call__(self, X) -> np.ndarray:
         X = np.atleast_2d(X)
@@ -210,6 +235,10 @@ class DaskEvaluator:
         return self._objective.components(x)
 
     def close(self) -> None:
+        paused = [address for address, was_running in self._paused.items() if was_running is True]
+        if paused:
+            self.client.run(_set_profiler, True, workers=paused, on_error="ignore")
+        self._paused = {}
         if self._own:
             self.client.close()
 
