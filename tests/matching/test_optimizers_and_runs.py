@@ -86,6 +86,51 @@ def test_resume_from_a_partial_checkpoint_equals_an_uninterrupted_run(tmp_path, 
                                   np.load(tmp_path / "b" / "journal.npz")["x"])
 
 
+def test_journal_snapshots_keep_their_rows_while_it_grows():
+    """record() appends into buffers that grow by doubling: a view taken earlier (the background
+    checkpoint's snapshot) keeps its values through later records and reallocations."""
+    journal = Journal(Path("unused.npz"), {}, 3)
+    rng = np.random.default_rng(0)
+    X, f = rng.uniform(size=(300, 3)), rng.uniform(size=300)
+    snapshots = []
+    for a, b in zip(range(0, 300, 7), range(7, 307, 7)):
+        journal.record(X[a:b], f[a:b])
+        snapshots.append((journal.x, journal.f))
+    for x, fs in snapshots:
+        np.testing.assert_array_equal(x, X[:len(x)])
+        np.testing.assert_array_equal(fs, f[:len(fs)])
+    assert len(journal) == 300 and journal.lookup(X[[5, 299]])[0].tolist() == f[[5, 299]].tolist()
+
+
+def test_checkpoints_of_a_fast_run_are_whole_generations_and_end_complete(tmp_path, monkeypatch):
+    """Nelder-Mead iterations far faster than a (deliberately slowed) checkpoint write: the writer
+    skips to the newest generation instead of making the run wait. Every journal it wrote is a
+    prefix of the final one, and the files at the end hold every evaluation and generation."""
+    import time as time_module
+
+    written = []
+    save = Journal.save
+
+    def slow_save(self, x=None, f=None):
+        written.append((np.array(self.x if x is None else x), np.array(self.f if f is None else f)))
+        time_module.sleep(0.005)
+        save(self, x, f)
+
+    monkeypatch.setattr(Journal, "save", slow_save)
+    r = run_match(Sphere(CENTRE), SPACE, "nelder-mead", SerialEvaluator(Sphere(CENTRE)), tmp_path, generations=150,
+                  progress=False)
+    final = np.load(tmp_path / "journal.npz")
+    assert final["f"].size == r.n_evaluations
+    for x, f in written:
+        np.testing.assert_array_equal(x, final["x"][:len(x)])
+        np.testing.assert_array_equal(f, final["f"][:len(f)])
+    assert [len(f) for _, f in written] == sorted(len(f) for _, f in written)
+    assert len(written) < r.generations  # generations were skipped, not waited for (5 ms per write)
+    history = np.loadtxt(tmp_path / "history.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(history[:, 0], np.arange(1, r.generations + 1))
+    assert history[-1, 1] == r.n_evaluations and history[-1, 2] == r.score
+
+
 def test_checkpoint_refuses_overwrite_and_foreign_resume(tmp_path):
     run_match(Sphere(CENTRE), SPACE, "cmaes", SerialEvaluator(Sphere(CENTRE)), tmp_path, seed=1, generations=2,
               population=4, progress=False)

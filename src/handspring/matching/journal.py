@@ -45,6 +45,7 @@ class Journal:
         self.n = n_params
         self.x = np.zeros((0, n_params))
         self.f = np.zeros(0)
+        self._x_buffer, self._f_buffer = self.x, self.f  # x and f are their first rows
         self._index: dict[bytes, float] = {}
         self.replayed = 0
 
@@ -62,6 +63,7 @@ class Journal:
                                      "the checkpoint was written by a different run (options differ); "
                                      "resume with the same options or use another --out")
                 journal.x, journal.f = data["x"].copy(), data["f"].copy()
+                journal._x_buffer, journal._f_buffer = journal.x, journal.f
             journal._index = {row.tobytes(): float(v) for row, v in zip(journal.x, journal.f)}
         elif journal.path.exists():
             raise InputError(directory, JOURNAL_FILE, "exists: pass --resume to continue that run, or choose "
@@ -75,12 +77,20 @@ class Journal:
         return f, np.isnan(f)
 
     def record(self, X, f) -> None:
-        """Add scored rows (``x`` and ``f`` are replaced by new arrays, never edited in place, so a
-        snapshot of them stays valid)."""
+        """Add scored rows. ``x`` and ``f`` become longer views of buffers that grow by doubling;
+        rows already recorded are never written again, so a snapshot of ``x`` and ``f`` taken
+        earlier keeps its values (the background checkpoint writer relies on it)."""
         X = np.ascontiguousarray(np.atleast_2d(X), float)
-        f = np.asarray(f, float)
-        self.x = np.vstack([self.x, X])
-        self.f = np.concatenate([self.f, f])
+        f = np.asarray(f, float).ravel()
+        n, m = self.f.size, f.size
+        if n + m > self._f_buffer.size:
+            capacity = max(2 * self._f_buffer.size, n + m, 64)
+            x_buffer, f_buffer = np.empty((capacity, self.n)), np.empty(capacity)
+            x_buffer[:n], f_buffer[:n] = self.x, self.f
+            self._x_buffer, self._f_buffer = x_buffer, f_buffer
+        self._x_buffer[n:n + m] = X
+        self._f_buffer[n:n + m] = f
+        self.x, self.f = self._x_buffer[:n + m], self._f_buffer[:n + m]
         for row, v in zip(X, f):
             self._index[row.tobytes()] = float(v)
 

@@ -1,7 +1,9 @@
 """One matching run: optimiser + evaluator + journal + outputs in a directory.
 
-Files written to ``out`` (every generation, atomically; by a background
-thread while the next generation is scored, one generation at a time):
+Files written to ``out`` (after every generation, atomically, by a background
+thread while the next generation is scored; when generations come faster than
+the disk takes them, the newest generation, so the files lag by one write at
+most):
 
 * ``journal.npz``: every scored vector (physical units) and its score, and the
   run's identity (optimiser, seed, sizes, objective); ``--resume`` replays it;
@@ -132,38 +134,64 @@ def run_match(objective, space: ParameterSpace, optimizer: str, evaluator, out: 
 
 
 class _Checkpointer:
-    """Writes a generation's checkpoint in a background thread while the next generation is
+    """Writes each generation's checkpoint in a background thread while the next generation is
     scored (the workers would otherwise wait for it: about 5 ms per generation here).
 
-    At most one write is in flight and each starts after the previous one finished, so the
-    files always hold whole generations: each is replaced atomically, the journal first (a run
-    killed between two files has a journal one generation ahead of its history, and resume
-    goes by the journal). The best files are rewritten only when the best score changed. A
-    failed write is raised at the next generation."""
+    The writer takes the newest generation submitted: when generations come faster than the
+    disk takes them (Nelder-Mead iterations of a few milliseconds; a checkpoint with its fsyncs
+    takes 2-5 ms), it skips to the newest one instead of making the run wait, so the files are
+    at most one write behind the run. Each file is replaced atomically, the journal first (a run
+    killed between two files has a journal one generation ahead of its history, and resume goes
+    by the journal), so the files always hold whole generations. The best files are rewritten
+    only when the best score changed. A failed write is raised at the next generation."""
 
     def __init__(self, out: Path, journal: Journal, space, write_best):
-        from concurrent.futures import ThreadPoolExecutor
+        import threading
 
         self.out, self.journal, self.space, self.write_best = out, journal, space, write_best
-        self._thread = ThreadPoolExecutor(1, thread_name_prefix="checkpoint")
-        self._pending = None
         self._written = None  # the best score the best files hold
+        self._lines = ["generation,evaluations,best,mean,wall_s"]  # history.csv, formatted once per entry
+        self._newest = None  # the newest generation not yet taken by the writer
+        self._closing = False
+        self._error = None
+        self._cv = threading.Condition()
+        self._thread = threading.Thread(target=self._writer, name="checkpoint", daemon=True)
+        self._thread.start()
 
     def submit(self, history, best) -> None:
-        self.wait()
-        x, f = self.journal.x, self.journal.f  # a snapshot: record() replaces them, never edits them
-        self._pending = self._thread.submit(self._write_all, x, f, list(history), dict(best))
-
-    def wait(self) -> None:
-        if self._pending is not None:
-            pending, self._pending = self._pending, None
-            pending.result()
+        self._raise_failure()
+        # a snapshot: record() replaces the journal's arrays and history only grows, so these stay valid
+        snapshot = (self.journal.x, self.journal.f, list(history), dict(best))
+        with self._cv:
+            self._newest = snapshot
+            self._cv.notify()
 
     def close(self) -> None:
-        try:
-            self.wait()
-        finally:
-            self._thread.shutdown()
+        """Write the newest generation submitted, stop the writer, raise a failed write."""
+        with self._cv:
+            self._closing = True
+            self._cv.notify()
+        self._thread.join()
+        self._raise_failure()
+
+    def _raise_failure(self) -> None:
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
+
+    def _writer(self) -> None:
+        while True:
+            with self._cv:
+                while self._newest is None and not self._closing:
+                    self._cv.wait()
+                snapshot, self._newest = self._newest, None
+            if snapshot is None:
+                return
+            try:
+                self._write_all(*snapshot)
+            except BaseException as exc:  # noqa: BLE001 - handed to the run's thread
+                self._error = exc
+                return
 
     def _write_all(self, x, f, history, best) -> None:
         self.journal.save(x, f)
@@ -171,9 +199,9 @@ class _Checkpointer:
 
     def write(self, history, best) -> None:
         """history.csv, and best.json plus the objective's best file if the best changed."""
-        lines = ["generation,evaluations,best,mean,wall_s"] + [
-            f"{h['generation']},{h['evaluations']},{h['best']!r},{h['mean']!r},{h['wall_s']:.4f}" for h in history]
-        atomic_write_text(self.out / "history.csv", "\n".join(lines) + "\n")
+        for h in history[len(self._lines) - 1:]:
+            self._lines.append(f"{h['generation']},{h['evaluations']},{h['best']!r},{h['mean']!r},{h['wall_s']:.4f}")
+        atomic_write_text(self.out / "history.csv", "\n".join(self._lines[:len(history) + 1]) + "\n")
         if best["x"] is None or best["f"] == self._written:
             return
         atomic_write_text(self.out / "best.json", json.dumps({"score": best["f"],
