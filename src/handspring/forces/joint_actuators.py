@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 
 from handspring.actuators.activation import activation
-from handspring.actuators.series_elastic import contractile_velocity_at
+from handspring.actuators.series_elastic import contractile_velocity_at, stable_torque
 from handspring.actuators.torque_generator import max_voluntary_torque
 from handspring.engine.data import (
     ACTD_EXTENSOR,
@@ -53,6 +53,7 @@ from handspring.engine.model import (
     ACTUATOR_COORD,
     ACTUATOR_KIND,
     ACTUATOR_SERIES_ELASTIC,
+    FRAME_FREE_INDEX,
     PLATEAU_COLUMNS,
     PLATEAU_F_PEAK,
     PLATEAU_PEAK,
@@ -132,3 +133,37 @@ def actuator_forces(model, data, t, ncol):
         col = data.colmap[model.actuator_i[i, ACTUATOR_COORD]]
         if col >= 0:
             out[col] += model.actuator_f[i, ACT_SIGN] * torque
+
+
+@kernel
+def static_contractile_angles(model, y, t, aux):
+    """Contractile angles (rad, joint-angle measure) into ``aux`` (n_aux,) at which every series
+    elastic component carries its generator's torque with the contractile element moving at the
+    joint's angular velocity (no SEC stretch rate), at state y and time t (s): for each generator a
+    fixed point from θ_ce = θ, since the angle factor changes little over the SEC's stretch."""
+    n = model.n_free
+    for i in range(model.n_actuator):
+        adr = model.actuator_i[i, ACTUATOR_AUX_ADR]
+        if adr < 0:
+            continue
+        p = model.actuator_f[i]
+        jcol = model.frame_i[model.actuator_i[i, ACTUATOR_COORD], FRAME_FREE_INDEX]
+        theta = p[ACT_ANGLE_OFFSET] + p[ACT_SIGN] * math.degrees(y[jcol])
+        omega = p[ACT_SIGN] * math.degrees(y[n + jcol])
+        for side in range(2):
+            row = ACT_EXTENSOR if side == 0 else ACT_FLEXOR
+            act = ACT_EXTENSOR_ACTIVATION if side == 0 else ACT_FLEXOR_ACTIVATION
+            sign = 1.0 if side == 0 else -1.0
+            plateau = ACT_PLATEAU + PLATEAU_COLUMNS * side
+            a = activation(t, p[act:act + 4])[0]
+            k = p[ACT_SEC_STIFFNESS + side]
+            ce = theta
+            ce_new = theta
+            for _ in range(50):
+                torque = a * stable_torque(ce, sign * omega, p[row:row + 10], p[plateau + PLATEAU_PEAK],
+                                           p[plateau + PLATEAU_SLOPE])
+                ce_new = theta + sign * math.degrees(torque / k)
+                if abs(ce_new - ce) < 1e-12:
+                    break
+                ce = ce_new
+            aux[adr + side] = math.radians(ce_new)

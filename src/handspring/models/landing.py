@@ -22,14 +22,11 @@ turned back to "positive in the direction of travel", as the paper plots it.
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from handspring.actuators.activation import activation
 from handspring.actuators.lumped_muscle import bone_on_bone, muscle_force, rotational_stiffness
-from handspring.actuators.series_elastic import stable_torque
 from handspring.apparatus.landing_mat import (
     LAYER2_X,
     LAYER3_Y,
@@ -43,6 +40,7 @@ from handspring.engine.forward import forward_kinematics
 from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import FRICTION_STATE_SLIDE, mode_size, state_size
 from handspring.errors import InputError
+from handspring.forces.joint_actuators import static_contractile_angles
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
 from handspring.models.landing_gymnast import (
     ANGLE_MAP,
@@ -261,48 +259,11 @@ def landing_kinematics(model, data, y):
 def initial_contractile_angles(model, index, y, params: LandingParameters, t0: float = 0.0) -> np.ndarray:
     """Contractile angles (rad, joint-angle measure) at which every series elastic
     component carries its generator's torque with the contractile element moving
-    at the joint's angular velocity (no SEC stretch rate at touchdown)."""
-    from handspring.engine.model import (
-        ACT_ANGLE_OFFSET,
-        ACT_EXTENSOR,
-        ACT_EXTENSOR_ACTIVATION,
-        ACT_FLEXOR,
-        ACT_FLEXOR_ACTIVATION,
-        ACT_PLATEAU,
-        ACT_SEC_STIFFNESS,
-        ACT_SIGN,
-        ACTUATOR_AUX_ADR,
-        ACTUATOR_COORD,
-        PLATEAU_COLUMNS,
-        PLATEAU_PEAK,
-        PLATEAU_SLOPE,
-    )
-
-    n = model.n_free
+    at the joint's angular velocity (no SEC stretch rate at touchdown); one compiled
+    call (:func:`handspring.forces.joint_actuators.static_contractile_angles`)."""
+    del index, params  # the model's actuator table holds everything
     aux = np.zeros(model.n_aux)
-    for i in range(model.n_actuator):
-        adr = model.actuator_i[i, ACTUATOR_AUX_ADR]
-        if adr < 0:
-            continue
-        p = model.actuator_f[i]
-        coord = model.actuator_i[i, ACTUATOR_COORD]
-        jcol = model.frame_i[coord, 2]
-        theta = p[ACT_ANGLE_OFFSET] + p[ACT_SIGN] * math.degrees(y[jcol])
-        omega = p[ACT_SIGN] * math.degrees(y[n + jcol])
-        for side, row, act, sign in ((0, ACT_EXTENSOR, ACT_EXTENSOR_ACTIVATION, 1.0),
-                                     (1, ACT_FLEXOR, ACT_FLEXOR_ACTIVATION, -1.0)):
-            a, _, _ = activation(t0, p[act:act + 4])
-            k = p[ACT_SEC_STIFFNESS + side]
-            ce = theta
-            for _ in range(50):  # fixed point: the angle factor changes little over the SEC stretch
-                plateau = ACT_PLATEAU + PLATEAU_COLUMNS * side
-                torque = a * stable_torque(ce, sign * omega, p[row:row + 10], p[plateau + PLATEAU_PEAK],
-                                           p[plateau + PLATEAU_SLOPE])
-                ce_new = theta + sign * math.degrees(torque / k)
-                if abs(ce_new - ce) < 1e-12:
-                    break
-                ce = ce_new
-            aux[adr + side] = math.radians(ce_new)
+    static_contractile_angles(model, np.ascontiguousarray(y, float), float(t0), aux)
     return aux
 
 
