@@ -32,7 +32,7 @@ import sympy as sp
 from sympy.physics import mechanics as me
 
 from handspring.engine.data import GEN_QDD, GEN_QFRC_TOTAL, make_data
-from handspring.engine.forward import forward_outlined, mass_matrix_and_forcing
+from handspring.engine.forward import forward_outlined, mass_matrix_and_forcing, projected_forces
 from handspring.spec import Body, CoordinateSpring, ModelSpec, Prismatic, Revolute, compile_model
 
 GRAVITY = (0.7, -9.5)  # m/s², deliberately not along -y
@@ -136,6 +136,7 @@ def engine_matrices(model, index, chain, q, u):
     status = forward_outlined(model, data, 0.0, y, np.zeros(0, np.int64))
     assert status == 0
     qdd = np.array([data.gen[GEN_QDD, model.free_coord[j]] for j in order])  # articulated-body solve
+    projected_forces(model, data, 0.0, np.zeros(0, np.int64))  # the point forces in the forcing too
     mass_matrix_and_forcing(model, data, n)
     mass = data.mats[0][:n, :n][np.ix_(order, order)]
     forcing = data.gen[GEN_QFRC_TOTAL][:n][order]

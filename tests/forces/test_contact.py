@@ -11,7 +11,8 @@ Expected values are computed here with numpy from hand-written kinematics
 (the point rotated into the surface body's frame by hand, rates by finite
 differences in time), independently of the engine. The engine side is the
 compiled forward pass; ``data.contact`` columns and the contact row
-``data.gen[GEN_QFRC_CONTACT]`` are read.
+``data.gen[GEN_QFRC_CONTACT]`` (the point forces projected after it,
+``projected_forces``) are read.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from handspring.engine.data import (
     GEN_QFRC_CONTACT,
     make_data,
 )
-from handspring.engine.forward import forward_outlined
+from handspring.engine.forward import forward_outlined, projected_forces
 from handspring.engine.model import mode_size
 from handspring.spec import Body, ModelSpec, Planar, PointContact, Prismatic, Revolute, compile_model
 
@@ -48,6 +49,7 @@ def run(model, y, active, t=0.0):
     mode[: model.n_contact] = active
     status = forward_outlined(model, data, t, np.asarray(y, float), mode)
     assert status == 0
+    projected_forces(model, data, t, mode)
     return data
 
 

@@ -36,7 +36,7 @@ from handspring.engine.data import (
     GEN_QFRC_FRICTION,
     make_data,
 )
-from handspring.engine.forward import forward_outlined
+from handspring.engine.forward import forward_outlined, projected_forces
 from handspring.engine.model import (
     FRICTION_STATE_FLIGHT,
     FRICTION_STATE_SLIDE,
@@ -77,6 +77,7 @@ def run(model, y, mode, t=0.0):
     data = make_data(model)
     status = forward_outlined(model, data, t, np.asarray(y, float), np.asarray(mode, np.int64))
     assert status == 0
+    projected_forces(model, data, t, np.asarray(mode, np.int64))  # the friction row over the free columns
     return data
 
 

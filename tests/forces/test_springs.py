@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from handspring.engine.data import GEN_QFRC_SPRING, make_data
-from handspring.engine.forward import forward_outlined
+from handspring.engine.forward import forward_outlined, projected_forces
 from handspring.engine.model import mode_size
 from handspring.spec import (
     Body,
@@ -46,6 +46,7 @@ def spring_row(model, y, t=0.0):
     mode = np.zeros(mode_size(model), np.int64)
     status = forward_outlined(model, data, t, np.asarray(y, float), mode)
     assert status == 0
+    projected_forces(model, data, t, mode)  # point springs in the row too
     return data.gen[GEN_QFRC_SPRING][: model.n_free].copy()
 
 

@@ -43,9 +43,14 @@ from handspring.engine.data import (
     AB_UX,
     AB_UY,
     FR_ALPHA,
+    FR_FX,
+    FR_FY,
+    FR_MZ,
     FR_TWIST_VX,
     FR_TWIST_VY,
     FR_TWIST_W,
+    FR_X,
+    FR_Y,
     FRI_HOLD,
 )
 from handspring.engine.fused import fused_add_bodies, fused_frame
@@ -73,10 +78,18 @@ def unit_twist(data, k):
 @kernel(inline=True)
 def _body_inertia(model, data, k, with_bias):
     """Set frame k's rows of ``data.aba`` to its own body: spatial inertia about O
-    and (``with_bias``) the wrench that gives it the known acceleration against gravity."""
+    and (``with_bias``) the wrench that gives it the known acceleration against gravity
+    and its external point forces (``FR_FX``, ``FR_FY``, ``FR_MZ``)."""
     ab = data.aba
     for c in range(AB_I00, AB_PY + 1):
         ab[k, c] = 0.0
+    if with_bias:
+        fr = data.frame
+        fx = fr[k, FR_FX]
+        fy = fr[k, FR_FY]
+        ab[k, AB_PZ] = -(fr[k, FR_MZ] + fr[k, FR_X] * fy - fr[k, FR_Y] * fx)  # moment about O
+        ab[k, AB_PX] = -fx
+        ab[k, AB_PY] = -fy
     m = model.frame_f[k, FRAME_MASS]
     ic = model.frame_f[k, FRAME_INERTIA]
     if m == 0.0 and ic == 0.0:
@@ -91,9 +104,9 @@ def _body_inertia(model, data, k, with_bias):
         acx, acy = point_acceleration(data, k, rx, ry)
         fx = m * (acx - model.gravity[0])
         fy = m * (acy - model.gravity[1])
-        ab[k, AB_PZ] = ic * data.frame[k, FR_ALPHA] + cx * fy - cy * fx
-        ab[k, AB_PX] = fx
-        ab[k, AB_PY] = fy
+        ab[k, AB_PZ] += ic * data.frame[k, FR_ALPHA] + cx * fy - cy * fx
+        ab[k, AB_PX] += fx
+        ab[k, AB_PY] += fy
 
 
 @kernel(inline=True)
@@ -148,9 +161,11 @@ def mark_locked(model, data, mode):
 # the Model and Data arrays cost ~0.1 µs of a 0.79 µs RHS (vault contact 3.97 -> 3.47 ms).
 @kernel(inline=True)
 def articulated_solve(model, data, tau, mode, with_bias, qdd):
-    """Free-column accelerations of M q̈ = τ - h + Q_g (``with_bias``) or M q̈ = τ.
+    """Free-column accelerations of M q̈ = τ + Q_ext - h + Q_g (``with_bias``) or M q̈ = τ.
 
-    ``tau`` (n_free,): applied generalised forces over the free columns.
+    ``tau`` (n_free,): applied generalised forces over the free columns; Q_ext: the
+    frames' external wrenches from the force stage (point forces that
+    ``collect_forces(..., project=False)`` left out of τ).
     Columns locked by sticking friction elements of ``mode`` are held at
     q̈ = 0 and their holding force (M q̈ + h - Q_g)_l - τ_l goes to
     ``data.friction[r, FRI_HOLD]``. Writes ``qdd`` (n_free,). Returns 0 or

@@ -26,6 +26,7 @@ from handspring.engine.data import (
     FR_FX,
     FR_FY,
     FR_MZ,
+    FRI_HOLD,
     GEN_BIAS,
     GEN_Q,
     GEN_QD,
@@ -76,20 +77,25 @@ def load_state(model, data, y):
 
 
 @kernel(inline=True)
-def collect_forces(model, data, t, mode, ncol):
+def collect_forces(model, data, t, mode, ncol, project):
     """Force stage at time t (s): every force element into its own
     generalised-force row and their sum into ``GEN_QFRC_APPLIED`` (gravity and
-    the inertial bias are not in it). Point forces are also collected per
-    frame (``FR_FX``, ``FR_FY``, ``FR_MZ``)."""
+    the inertial bias are not in it). Point forces (contacts, friction, point
+    springs) are collected per frame as external wrenches (``FR_FX``, ``FR_FY``,
+    ``FR_MZ``), and enter the generalised rows only if ``project``: the
+    forward pass leaves them out (the articulated-body solve applies the
+    wrenches to the bodies directly, which costs less than projecting every
+    point force through the twists of its frame's ancestors); the explicit
+    equations (:func:`mass_matrix_and_forcing`) need them in."""
     for k in range(model.n_frame):
         data.frame[k, FR_FX] = 0.0
         data.frame[k, FR_FY] = 0.0
         data.frame[k, FR_MZ] = 0.0
-    spring_forces(model, data, ncol)
+    spring_forces(model, data, ncol, project)
     actuator_forces(model, data, t, ncol)
     contact_kinematics(model, data)
-    contact_forces(model, data, mode, ncol)
-    friction_forces(model, data, mode, ncol)
+    contact_forces(model, data, mode, ncol, project)
+    friction_forces(model, data, mode, ncol, project)
     g = data.gen
     for j in range(ncol):
         g[GEN_QFRC_APPLIED, j] = (g[GEN_QFRC_SPRING, j] + g[GEN_QFRC_CONTACT, j] + g[GEN_QFRC_FRICTION, j]
@@ -97,9 +103,22 @@ def collect_forces(model, data, t, mode, ncol):
 
 
 @kernel
+def projected_forces(model, data, t, mode):
+    """After :func:`forward` at (t, ·, mode): the force stage again with the point forces
+    projected, so that every generalised-force row (``GEN_QFRC_CONTACT``, ``_FRICTION``,
+    ``_SPRING``, ...) and their sum ``GEN_QFRC_APPLIED`` hold the whole applied force over
+    the free columns (the explicit equations, reports, tests). The forces are the same."""
+    collect_forces(model, data, t, mode, model.n_free, True)
+    for r in range(model.n_friction):
+        if locked_column(model, mode, r) >= 0:
+            split_holding_force(model, data, mode, r)  # the force stage cleared the points' share
+
+
+@kernel
 def mass_matrix_and_forcing(model, data, ncol):
     """M (``data.mats[0]``) and the total force Q - h (``GEN_QFRC_TOTAL``) over
-    the Jacobian columns, after the force stage: the explicit form of the
+    the Jacobian columns, after the force stage with its point forces projected
+    (``collect_forces(..., project=True)``): the explicit form of the
     equations that the articulated-body solve of :func:`forward` does not build
     (inverse dynamics, tests)."""
     mass_matrix_and_bias(model, data, ncol)
@@ -121,6 +140,8 @@ def solve_accelerations(model, data, mode):
     """Acceleration stage: q̈ of the free coordinates (articulated-body solve),
     locked ones held at 0, and the holding forces of sticking elements."""
     x = data.gen[GEN_SOLVE]
+    for r in range(model.n_friction):
+        data.friction[r, FRI_HOLD] = 0.0  # the solve sets the sticking elements'
     status = articulated_solve(model, data, data.gen[GEN_QFRC_APPLIED], mode, True, x)
     if status != STATUS_OK:
         return STATUS_SINGULAR_MASS
@@ -157,7 +178,7 @@ def forward(model, data, t, y, mode):
         return status
     n = model.n_free
     frame_kinematics(model, data, n, True)
-    collect_forces(model, data, t, mode, n)
+    collect_forces(model, data, t, mode, n, False)
     for i in range(model.n_contact):
         if mode[i] == 1 and data.contact[i, CT_GAP] < -model.contact_f[i, CONTACT_MAX_PENETRATION]:
             data.status[1] = i

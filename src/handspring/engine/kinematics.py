@@ -238,10 +238,11 @@ def point_acceleration(data, frame, rx, ry):
 
 
 @kernel(inline=True)
-def apply_point_force(model, data, frame, rx, ry, fx, fy, ncol, qfrc):
-    """Add J_pointᵀ F to ``qfrc`` for a world force (fx, fy) (N) at the point at
-    world offset (rx, ry) from the origin of ``frame`` (-1: world, no-op), and
-    the force to the frame's external wrench (for the joint reactions)."""
+def apply_point_force(model, data, frame, rx, ry, fx, fy, ncol, qfrc, project):
+    """Add a world force (fx, fy) (N) at the point at world offset (rx, ry) from
+    the origin of ``frame`` (-1: world, no-op) to the frame's external wrench (the
+    articulated-body solve and the joint reactions read it) and, if ``project``,
+    J_pointᵀ F to ``qfrc`` over the first ``ncol`` columns (the explicit equations)."""
     if frame < 0:
         return
     moment = rx * fy - ry * fx
@@ -249,6 +250,8 @@ def apply_point_force(model, data, frame, rx, ry, fx, fy, ncol, qfrc):
     fr[frame, FR_FX] += fx
     fr[frame, FR_FY] += fy
     fr[frame, FR_MZ] += moment
+    if not project:
+        return
     moment_o = (fr[frame, FR_X] + rx) * fy - (fr[frame, FR_Y] + ry) * fx  # about the world origin
     for a in range(model.frame_depth[frame]):
         anc = model.frame_ancestors[frame, a]

@@ -106,7 +106,7 @@ def evaluate_samples(model, data, t, y, mode, n_valid, group, q, qd, qdd, tau, g
         for k in range(nf):
             data.colmap[k] = k
         frame_kinematics(model, data, nf, False)
-        collect_forces(model, data, t[s], mode[s], nf)
+        collect_forces(model, data, t[s], mode[s], nf, True)
         mass_matrix_and_forcing(model, data, nf)
         for i in range(nf):
             acc = -data.gen[GEN_QFRC_TOTAL, i]

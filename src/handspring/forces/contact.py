@@ -114,21 +114,24 @@ def normal_force(model, data, i):
 
 
 @kernel
-def apply_contact_force(model, data, i, fx, fy, ncol, qfrc):
-    """Add a world force (fx, fy) on contact i's point and its reaction on the
-    surface body to ``qfrc``."""
+def apply_contact_force(model, data, i, fx, fy, ncol, qfrc, project):
+    """Apply a world force (fx, fy) on contact i's point and its reaction on the
+    surface body (:func:`handspring.engine.kinematics.apply_point_force`)."""
     px = data.contact[i, CT_X]
     py = data.contact[i, CT_Y]
     fa = model.contact_i[i, CONTACT_FRAME]
-    apply_point_force(model, data, fa, px - data.frame[fa, FR_X], py - data.frame[fa, FR_Y], fx, fy, ncol, qfrc)
+    apply_point_force(model, data, fa, px - data.frame[fa, FR_X], py - data.frame[fa, FR_Y], fx, fy, ncol, qfrc,
+                      project)
     fb = model.contact_i[i, CONTACT_SURFACE_FRAME]
     if fb >= 0:
-        apply_point_force(model, data, fb, px - data.frame[fb, FR_X], py - data.frame[fb, FR_Y], -fx, -fy, ncol, qfrc)
+        apply_point_force(model, data, fb, px - data.frame[fb, FR_X], py - data.frame[fb, FR_Y], -fx, -fy, ncol, qfrc,
+                          project)
 
 
 @kernel
-def contact_forces(model, data, mode, ncol):
-    """Normal forces of the active contacts into R_n and the contact force row."""
+def contact_forces(model, data, mode, ncol, project):
+    """Normal forces of the active contacts into R_n, the frames' external wrenches and
+    (``project``) the contact force row."""
     out = data.gen[GEN_QFRC_CONTACT]
     for j in range(ncol):
         out[j] = 0.0
@@ -136,4 +139,5 @@ def contact_forces(model, data, mode, ncol):
         fn = normal_force(model, data, i) if mode[i] == 1 else 0.0
         data.contact[i, CT_FN] = fn
         if fn > 0.0:
-            apply_contact_force(model, data, i, -data.contact[i, CT_TY] * fn, data.contact[i, CT_TX] * fn, ncol, out)
+            apply_contact_force(model, data, i, -data.contact[i, CT_TY] * fn, data.contact[i, CT_TX] * fn, ncol, out,
+                                project)

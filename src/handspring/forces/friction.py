@@ -69,8 +69,9 @@ def reference_velocity(model, data, r):
 
 
 @kernel
-def friction_forces(model, data, mode, ncol):
-    """Tangential forces of sliding/viscous elements into the friction force row."""
+def friction_forces(model, data, mode, ncol, project):
+    """Tangential forces of sliding/viscous elements into the frames' external wrenches and
+    (``project``) the friction force row."""
     nc = model.n_contact
     nr = model.n_friction
     out = data.gen[GEN_QFRC_FRICTION]
@@ -90,7 +91,6 @@ def friction_forces(model, data, mode, ncol):
             fn_sum += ct[i, CT_FN]
         data.friction[r, FRI_FN_SUM] = fn_sum
         data.friction[r, FRI_VT] = reference_velocity(model, data, r)
-        data.friction[r, FRI_HOLD] = 0.0
         for i in range(a, a + num):
             if mode[i] != 1:
                 continue
@@ -104,7 +104,7 @@ def friction_forces(model, data, mode, ncol):
                     ft = min(max(ft, -cap), cap)
             if ft != 0.0:
                 ct[i, CT_FT] = ft
-                apply_contact_force(model, data, i, ct[i, CT_TX] * ft, ct[i, CT_TY] * ft, ncol, out)
+                apply_contact_force(model, data, i, ct[i, CT_TX] * ft, ct[i, CT_TY] * ft, ncol, out, project)
 
 
 @kernel

@@ -89,8 +89,9 @@ def point_spring_tension(model, data, i):
 
 
 @kernel
-def spring_forces(model, data, ncol):
-    """Fill the spring row of the generalised forces over the Jacobian columns."""
+def spring_forces(model, data, ncol, project):
+    """Fill the spring row of the generalised forces over the Jacobian columns; point springs
+    act through the frames' external wrenches and (``project``) that row."""
     out = data.gen[GEN_QFRC_SPRING]
     for j in range(ncol):
         out[j] = 0.0
@@ -105,7 +106,7 @@ def spring_forces(model, data, ncol):
         fb = model.point_spring_i[i, PSPRING_FRAME_B]
         if fa >= 0:
             _, _, rx, ry = point_world(data, fa, p[PSPRING_AX], p[PSPRING_AY])
-            apply_point_force(model, data, fa, rx, ry, tension * ex, tension * ey, ncol, out)
+            apply_point_force(model, data, fa, rx, ry, tension * ex, tension * ey, ncol, out, project)
         if fb >= 0:
             _, _, rx, ry = point_world(data, fb, p[PSPRING_BX], p[PSPRING_BY])
-            apply_point_force(model, data, fb, rx, ry, -tension * ex, -tension * ey, ncol, out)
+            apply_point_force(model, data, fb, rx, ry, -tension * ex, -tension * ey, ncol, out, project)
