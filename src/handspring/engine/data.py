@@ -47,7 +47,9 @@ ACTD_TORQUE, ACTD_EXTENSOR, ACTD_FLEXOR, ACTD_OMEGA_EXTENSOR, ACTD_OMEGA_FLEXOR 
 class Data(NamedTuple):
     gen: np.ndarray  # (12, nf) generalised quantities: q, q̇, q̈ (SI, rad), bias, forces per source,
     #                  total force (applied + gravity - bias), solve scratch, actuator forces,
-    #                  applied force (springs, contacts, friction, actuators)
+    #                  applied force (springs, contacts, friction, actuators); after the forward
+    #                  pass the point forces are in the frames' wrenches only, not in these rows
+    #                  (forward.projected_forces adds them)
     colmap: np.ndarray  # (nf,) int, Jacobian column of each coordinate or -1
     lock: np.ndarray  # (nf,) int, friction element whose stiction locks the frame's coordinate, or -1
     crba: np.ndarray  # (nf, 4) scratch of the composite-rigid-body mass matrix (CR_* columns)
