@@ -348,10 +348,29 @@ def simulate_landing(params: LandingParameters, vault: str = "backward", model: 
     traj = run(setup.model, setup.y0, setup.mode0, 0.0, duration, options, index=setup.index,
                t_out=np.linspace(0.0, duration, int(round(duration / options.output_dt)) + 1))
     hist = evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames, outputs)
-    return landing_result(setup, traj, hist)
+    return landing_result(setup, traj, hist, loads=outputs == "loads")
 
 
-def landing_result(setup: LandingSetup, traj, hist: Histories) -> LandingResult:
+JRF_JOINTS = ("ankle", "knee", "hip", "shoulder")
+
+
+def _joint_reaction_force(setup: LandingSetup, hist: Histories, joint: str) -> np.ndarray:
+    """Resultant joint reaction force (N) at ``joint``; Model 3: bone-on-bone, muscle tension included."""
+    index = setup.index
+    reaction = hist.reactions[:, index.coord(joint), :2]
+    if setup.model_number == 3 and joint in MUSCLE_JOINTS:
+        gen = hist.actuator[:, index.actuators.index(joint)]
+        tension = sum(muscle_force(setup.params.strength.multiplier * gen[:, col], setup.params.moment_arm(joint, side))
+                      for col, side in ((ACTD_EXTENSOR, "extensor"), (ACTD_FLEXOR, "flexor")))
+        angle = hist.frame_angle[:, index.coord(joint)]  # the joint's child segment, trunk side, points away from it
+        reaction = bone_on_bone(reaction, tension, np.stack([np.cos(angle), np.sin(angle)], axis=1))
+    return np.hypot(reaction[:, 0], reaction[:, 1])
+
+
+def landing_result(setup: LandingSetup, traj, hist: Histories, loads: bool = True) -> LandingResult:
+    """The landing's named results from the histories. ``loads``: the histories hold the joint
+    reactions (output level "loads"); otherwise the joint reaction forces are NaN, without
+    deriving them from the NaN reactions (which cost a match evaluation 0.1-0.2 ms)."""
     index, mat = setup.index, setup.mat
     d = travel_sign(setup.vault)
     c = index.coord
@@ -359,16 +378,10 @@ def landing_result(setup: LandingSetup, traj, hist: Histories) -> LandingResult:
                               hist.qd[:, c(LAYER2_X)])
     angles = {j: joint_angle_deg(j, hist.q[:, c(j)]) for j in ANGLE_MAP}
     angles["trunk"] = np.degrees(hist.frame_angle[:, index.frames["trunk"]]) - 90.0
-    jrf = {}
-    for joint in ("ankle", "knee", "hip", "shoulder"):
-        reaction = hist.reactions[:, c(joint), :2]
-        if setup.model_number == 3 and joint in MUSCLE_JOINTS:
-            gen = hist.actuator[:, index.actuators.index(joint)]
-            tension = sum(muscle_force(setup.params.strength.multiplier * gen[:, col], setup.params.moment_arm(joint, side))
-                          for col, side in ((ACTD_EXTENSOR, "extensor"), (ACTD_FLEXOR, "flexor")))
-            angle = hist.frame_angle[:, c(joint)]  # the joint's child segment, trunk side, points away from it
-            reaction = bone_on_bone(reaction, tension, np.stack([np.cos(angle), np.sin(angle)], axis=1))
-        jrf[joint] = np.hypot(reaction[:, 0], reaction[:, 1])
+    if loads:
+        jrf = {joint: _joint_reaction_force(setup, hist, joint) for joint in JRF_JOINTS}
+    else:
+        jrf = {joint: np.full(hist.t.size, np.nan) for joint in JRF_JOINTS}
     bending = {bone: hist.reactions[:, c(weld), 2] for bone, weld in WELDS.items()}
     switches = [dict(s, contact=index.contacts[s["index"]]) if s["kind"].startswith("contact") else dict(s)
                 for s in traj.switches]
