@@ -231,4 +231,6 @@ def test_dask_retries_the_tasks_of_a_dying_worker(tmp_path):
             Client(cluster) as client:
         evaluator = DaskEvaluator(DiesOnce(CENTRE, tmp_path / "marker"), client=client)
         np.testing.assert_array_equal(evaluator(X), SerialEvaluator(Sphere(CENTRE))(X))
+        evaluator.close()  # the dead worker's profiler is not resumed (its address no longer answers)
+        assert set(client.run(_profiler_running).values()) == {True}
     assert (tmp_path / "marker").read_text() == "died"

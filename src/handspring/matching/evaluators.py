@@ -235,7 +235,9 @@ class DaskEvaluator:
         return self._objective.components(x)
 
     def close(self) -> None:
-        paused = [address for address, was_running in self._paused.items() if was_running is True]
+        # only workers still there: a call to the address of one that died waits for a connect timeout
+        alive = set(self.client.nthreads()) if self._paused else set()
+        paused = [address for address, was_running in self._paused.items() if was_running is True and address in alive]
         if paused:
             self.client.run(_set_profiler, True, workers=paused, on_error="ignore")
         self._paused = {}
