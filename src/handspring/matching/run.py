@@ -160,7 +160,7 @@ class _Checkpointer:
 
     def submit(self, history, best) -> None:
         self._raise_failure()
-        # a snapshot: record() replaces the journal's arrays and history only grows, so these stay valid
+        # a snapshot: record() never rewrites recorded rows and history only grows, so these stay valid
         snapshot = (self.journal.x, self.journal.f, list(history), dict(best))
         with self._cv:
             self._newest = snapshot
