@@ -109,9 +109,7 @@ def projected_forces(model, data, t, mode):
     ``_SPRING``, ...) and their sum ``GEN_QFRC_APPLIED`` hold the whole applied force over
     the free columns (the explicit equations, reports, tests). The forces are the same."""
     collect_forces(model, data, t, mode, model.n_free, True)
-    for r in range(model.n_friction):
-        if locked_column(model, mode, r) >= 0:
-            split_holding_force(model, data, mode, r)  # the force stage cleared the points' share
+    split_holding_forces(model, data, mode)  # the force stage cleared the points' share
 
 
 @kernel
@@ -147,10 +145,16 @@ def solve_accelerations(model, data, mode):
         return STATUS_SINGULAR_MASS
     for j in range(model.n_free):
         data.gen[GEN_QDD, model.free_coord[j]] = x[j]
+    split_holding_forces(model, data, mode)
+    return STATUS_OK
+
+
+@kernel(inline=True)
+def split_holding_forces(model, data, mode):
+    """Each sticking element's holding force onto its active points (``CT_FT``)."""
     for r in range(model.n_friction):
         if locked_column(model, mode, r) >= 0:
             split_holding_force(model, data, mode, r)
-    return STATUS_OK
 
 
 @kernel

@@ -96,7 +96,7 @@ class LandingObjective:
         model = setup.model._replace(actuator_f=actuator_f)
         y0 = setup.y0.copy()
         n = model.n_free
-        y0[2 * n:] = initial_contractile_angles(model, setup.index, y0, self.params)
+        y0[2 * n:] = initial_contractile_angles(model, y0)
         return trial, replace(setup, model=model, y0=y0, activations=acts)
 
     def components(self, x) -> dict:

@@ -245,7 +245,7 @@ def touchdown_state(model, index, frames, params: LandingParameters, vault: str)
     mode0[nc:nc + nr] = FRICTION_STATE_SLIDE
     vt = data.contact[first, CT_VT]
     mode0[nc + nr:] = 1 if vt >= 0 else -1
-    y[2 * n:] = initial_contractile_angles(model, index, y, params)
+    y[2 * n:] = initial_contractile_angles(model, y)
     return y, mode0
 
 
@@ -256,12 +256,11 @@ def landing_kinematics(model, data, y):
     forward_kinematics(model, data, 0.0, y)
 
 
-def initial_contractile_angles(model, index, y, params: LandingParameters, t0: float = 0.0) -> np.ndarray:
+def initial_contractile_angles(model, y, t0: float = 0.0) -> np.ndarray:
     """Contractile angles (rad, joint-angle measure) at which every series elastic
     component carries its generator's torque with the contractile element moving
     at the joint's angular velocity (no SEC stretch rate at touchdown); one compiled
     call (:func:`handspring.forces.joint_actuators.static_contractile_angles`)."""
-    del index, params  # the model's actuator table holds everything
     aux = np.zeros(model.n_aux)
     static_contractile_angles(model, np.ascontiguousarray(y, float), float(t0), aux)
     return aux
