@@ -10,7 +10,10 @@ touchdown with the Table A8 activations, at the landing default tolerances
   compiled RHS, events and switches; ``solve_ivp`` DOP853 and RK45 drive the
   steps),
 
-each after a warm-up, median over ``--repeat`` runs, and the ratio. Also the
+each after a warm-up, timed side by side in max(3, repeat // 2) rounds, each
+with ceil(repeat / rounds) compiled runs and one run of each SciPy method (two
+and one for ``--repeat 10``), so that the shared machine's slow phases hit all
+three alike; medians and their ratios. Also the
 accuracy of the compiled run's peak VGRF and peak joint reaction forces
 against a run at rtol 1e-10.
 
@@ -52,16 +55,6 @@ from handspring.models.landing_parameters import default_landing_parameters  # n
 DURATION = 0.1
 
 
-def median_ms(fn, repeat: int) -> tuple[float, object]:
-    result = fn()
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - start)
-    return 1e3 * float(np.median(times)), result
-
-
 def peaks(setup, traj) -> dict:
     r = landing_result(setup, traj, evaluate(setup.model, traj.t, traj.y, traj.mode, setup.gymnast_frames))
     s = r.summary()
@@ -72,20 +65,44 @@ def relative_errors(a: dict, ref: dict) -> float:
     return max(abs(a[k] - ref[k]) / abs(ref[k]) for k in ref)
 
 
+def interleaved_ms(backends: dict, repeat: int) -> tuple[dict, dict]:
+    """Median wall time (ms) and last result of each backend, timed side by side.
+
+    ``backends``: name -> (callable, runs per round). After one warm-up call each,
+    every round runs each backend its number of times, so a slow phase of the
+    shared machine slows every backend alike and the ratios stay put;
+    ``repeat`` rounds."""
+    results = {name: fn() for name, (fn, _) in backends.items()}
+    times = {name: [] for name in backends}
+    for _ in range(repeat):
+        for name, (fn, runs) in backends.items():
+            for _ in range(runs):
+                start = time.perf_counter()
+                results[name] = fn()
+                times[name].append(time.perf_counter() - start)
+    return {name: 1e3 * float(np.median(t)) for name, t in times.items()}, results
+
+
 def bench_case(params, vault: str, model: int, repeat: int) -> dict:
+    """One landing: the compiled and SciPy runs interleaved (:func:`interleaved_ms`, rounds as
+    the module docstring says), and the accuracy against rtol 1e-10."""
     setup = setup_landing(params, vault, model)
     options = landing_options()
     args = (setup.model, setup.y0, setup.mode0, 0.0, DURATION, options)
-    compiled_ms, traj = median_ms(lambda: run(*args, index=setup.index), repeat)
+    rounds = max(3, repeat // 2)
+    backends = {"compiled": (lambda: run(*args, index=setup.index), -(-repeat // rounds))}
+    for method in ("DOP853", "RK45"):
+        backends[method] = (lambda m=method: run_scipy(*args, index=setup.index, method=m), 1)
+    ms, results = interleaved_ms(backends, rounds)
+    traj = results["compiled"]
     ref = run(*args[:5], landing_options(rtol=1e-10, atol=1e-12), index=setup.index)
-    out = {"vault": vault, "model": model, "compiled_ms": compiled_ms, "n_steps": traj.n_steps,
-           "n_rejected": traj.n_rejected, "n_rhs": traj.n_rhs, "us_per_rhs": 1e3 * compiled_ms / traj.n_rhs,
+    out = {"vault": vault, "model": model, "compiled_ms": ms["compiled"], "n_steps": traj.n_steps,
+           "n_rejected": traj.n_rejected, "n_rhs": traj.n_rhs, "us_per_rhs": 1e3 * ms["compiled"] / traj.n_rhs,
            "peak_error_vs_rtol1e-10": relative_errors(peaks(setup, traj), peaks(setup, ref))}
     for method in ("DOP853", "RK45"):
-        ms, straj = median_ms(lambda m=method: run_scipy(*args, index=setup.index, method=m), max(2, repeat // 3))
-        out[f"scipy_{method}_ms"] = ms
-        out[f"ratio_{method}"] = ms / compiled_ms
-        out[f"scipy_{method}_n_rhs"] = straj.n_rhs
+        out[f"scipy_{method}_ms"] = ms[method]
+        out[f"ratio_{method}"] = ms[method] / ms["compiled"]
+        out[f"scipy_{method}_n_rhs"] = results[method].n_rhs
     return out
 
 

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from handspring.actuators.activation import activation
 from handspring.actuators.series_elastic import (
     NO_BRANCH,
     PLATEAU_SLOPE_FRACTION,
@@ -45,13 +46,29 @@ from handspring.engine.data import (
     ACTD_OMEGA_EXTENSOR,
     ACTD_OMEGA_FLEXOR,
     ACTD_TORQUE,
+    AUX_SOLVED_RATIO,
+    AUX_SOLVED_SLOPE,
     GEN_QDD,
     GEN_QFRC_ACTUATOR,
     make_data,
 )
 from handspring.engine.forward import forward_outlined, rhs_outlined
-from handspring.engine.model import state_size
+from handspring.engine.model import (
+    ACT_EXTENSOR,
+    ACT_EXTENSOR_ACTIVATION,
+    ACT_FLEXOR,
+    ACT_FLEXOR_ACTIVATION,
+    ACT_OMEGA_FLOOR,
+    ACT_PLATEAU,
+    ACTUATOR_AUX_ADR,
+    PLATEAU_COLUMNS,
+    PLATEAU_F_PEAK,
+    PLATEAU_PEAK,
+    PLATEAU_SLOPE,
+    state_size,
+)
 from handspring.integrate.simulate import SimulationOptions, run
+from handspring.models.landing import landing_options, setup_landing
 from handspring.models.landing_parameters import GENERATOR_JOINTS, SIDES, default_landing_parameters
 from handspring.spec import Body, CoordinateSpring, ModelSpec, Revolute, TorqueActuator, compile_model
 
@@ -491,3 +508,38 @@ def test_nan_guess_does_not_poison_the_solution():
     good = gen.solve(275.5, 1.0, 116.0, 0.0)
     for guess in (float("nan"), float("inf"), -float("inf")):
         assert gen.solve(275.5, 1.0, 116.0, guess) == pytest.approx(good, abs=1e-9)
+
+
+@pytest.mark.parametrize("model_number", [2, 3])
+def test_engine_solves_as_the_solver_alone(model_number):
+    """At every 1 ms sample of a forward landing (each right-hand side seeded by the one
+    before, as in a run), each of the eight generators' CE velocity in the forward pass and
+    the seeds it leaves for the next solve equal, to the bit, what ``contractile_velocity_at``
+    returns for that generator from the same SEC torque, activation, CE angle and seeds."""
+    setup = setup_landing(PARAMS, "forward", model_number)
+    model = setup.model
+    traj = run(model, setup.y0, setup.mode0, 0.0, 0.1, landing_options(), index=setup.index)
+    data = make_data(model)
+    dydt = np.zeros(setup.y0.size)
+    compared = 0
+    for t, y, mode in zip(traj.t, traj.y, traj.mode):
+        seeds = data.aux[[AUX_SOLVED_RATIO, AUX_SOLVED_SLOPE]].copy()
+        guesses = data.actuator[:, [ACTD_OMEGA_EXTENSOR, ACTD_OMEGA_FLEXOR]].copy()
+        assert rhs_outlined(model, data, t, y, mode, dydt) == 0
+        for i in range(model.n_actuator):
+            p = model.actuator_f[i]
+            for side in range(2):
+                j = model.actuator_i[i, ACTUATOR_AUX_ADR] + side
+                row = ACT_EXTENSOR + (ACT_FLEXOR - ACT_EXTENSOR) * side
+                prof = ACT_EXTENSOR_ACTIVATION + (ACT_FLEXOR_ACTIVATION - ACT_EXTENSOR_ACTIVATION) * side
+                pc = ACT_PLATEAU + PLATEAU_COLUMNS * side
+                alone = contractile_velocity_at(
+                    data.actuator[i, ACTD_EXTENSOR + side], activation(t, p[prof:prof + 4])[0],
+                    y[2 * model.n_free + j] * (180.0 / math.pi), p[row:row + 10], p[pc + PLATEAU_PEAK],
+                    p[pc + PLATEAU_F_PEAK], p[pc + PLATEAU_SLOPE], p[ACT_OMEGA_FLOOR + side], guesses[i, side],
+                    seeds[0, j], seeds[1, j])
+                engine = (data.actuator[i, ACTD_OMEGA_EXTENSOR + side], data.aux[AUX_SOLVED_RATIO, j],
+                          data.aux[AUX_SOLVED_SLOPE, j])
+                assert engine == alone
+                compared += 1
+    assert compared == 8 * traj.t.size

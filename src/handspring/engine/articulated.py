@@ -20,6 +20,8 @@ is the one that produces that acceleration against gravity, and the free q̈
 add s·q̈ along the tree. A column with a known acceleration (prescribed, or
 locked by sticking friction, q̈ = 0) is rigid in the inward pass; for a
 locked column the pass out also gives the generalised force that holds it.
+A frame welded to its parent (a constant coordinate) is part of its parent's
+body (:mod:`handspring.engine.welds`): the passes skip it.
 """
 
 from __future__ import annotations
@@ -57,10 +59,11 @@ from handspring.engine.fused import fused_add_bodies, fused_frame
 from handspring.engine.jit import kernel
 from handspring.engine.kinematics import point_acceleration, point_world
 from handspring.engine.model import (
-    FRAME_COM_X,
-    FRAME_COM_Y,
-    FRAME_INERTIA,
-    FRAME_MASS,
+    FRAME_BODY,
+    FRAME_BODY_COM_X,
+    FRAME_BODY_COM_Y,
+    FRAME_BODY_INERTIA,
+    FRAME_BODY_MASS,
     FRAME_PARENT,
     FRICTION_LOCK_COORD,
     FRICTION_STATE_STICK,
@@ -77,9 +80,10 @@ def unit_twist(data, k):
 
 @kernel(inline=True)
 def _body_inertia(model, data, k, with_bias):
-    """Set frame k's rows of ``data.aba`` to its own body: spatial inertia about O
-    and (``with_bias``) the wrench that gives it the known acceleration against gravity
-    and its external point forces (``FR_FX``, ``FR_FY``, ``FR_MZ``)."""
+    """Set frame k's rows of ``data.aba`` to its own body (with the frames welded into it,
+    :mod:`handspring.engine.welds`): spatial inertia about O and (``with_bias``) the wrench
+    that gives it the known acceleration against gravity and its external point forces
+    (``FR_FX``, ``FR_FY``, ``FR_MZ``)."""
     ab = data.aba
     for c in range(AB_I00, AB_PY + 1):
         ab[k, c] = 0.0
@@ -90,11 +94,11 @@ def _body_inertia(model, data, k, with_bias):
         ab[k, AB_PZ] = -(fr[k, FR_MZ] + fr[k, FR_X] * fy - fr[k, FR_Y] * fx)  # moment about O
         ab[k, AB_PX] = -fx
         ab[k, AB_PY] = -fy
-    m = model.frame_f[k, FRAME_MASS]
-    ic = model.frame_f[k, FRAME_INERTIA]
+    m = model.frame_f[k, FRAME_BODY_MASS]
+    ic = model.frame_f[k, FRAME_BODY_INERTIA]
     if m == 0.0 and ic == 0.0:
         return
-    cx, cy, rx, ry = point_world(data, k, model.frame_f[k, FRAME_COM_X], model.frame_f[k, FRAME_COM_Y])
+    cx, cy, rx, ry = point_world(data, k, model.frame_f[k, FRAME_BODY_COM_X], model.frame_f[k, FRAME_BODY_COM_Y])
     ab[k, AB_I00] = ic + m * (cx * cx + cy * cy)
     ab[k, AB_I01] = -m * cy
     ab[k, AB_I02] = m * cx
@@ -107,6 +111,18 @@ def _body_inertia(model, data, k, with_bias):
         ab[k, AB_PZ] += ic * data.frame[k, FR_ALPHA] + cx * fy - cy * fx
         ab[k, AB_PX] += fx
         ab[k, AB_PY] += fy
+
+
+@kernel(inline=True)
+def _add_point_forces(data, k, b):
+    """Add welded frame k's external point forces to the bias wrench of its body b."""
+    ab = data.aba
+    fr = data.frame
+    fx = fr[k, FR_FX]
+    fy = fr[k, FR_FY]
+    ab[b, AB_PZ] -= fr[k, FR_MZ] + fr[k, FR_X] * fy - fr[k, FR_Y] * fx
+    ab[b, AB_PX] -= fx
+    ab[b, AB_PY] -= fy
 
 
 @kernel(inline=True)
@@ -176,11 +192,16 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
     nf = model.n_frame
     mark_locked(model, data, mode)
     for k in range(nf):
-        if not fused_frame(model, k):
+        if not fused_frame(model, k) and model.frame_i[k, FRAME_BODY] == k:
             _body_inertia(model, data, k, with_bias)
     fused_add_bodies(model, data, with_bias)
     for k in range(nf - 1, -1, -1):
         if fused_frame(model, k):
+            continue
+        b = model.frame_i[k, FRAME_BODY]
+        if b != k:  # welded: its mass is in its body's; only its point forces are left to add
+            if with_bias and b >= 0:
+                _add_point_forces(data, k, b)
             continue
         col = data.colmap[k]
         if col >= 0 and data.lock[k] < 0:
@@ -189,14 +210,17 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
                 return STATUS_SINGULAR
         p = model.frame_i[k, FRAME_PARENT]
         if p >= 0:
-            _add_to_parent(ab, k, p)
+            pb = model.frame_i[p, FRAME_BODY]
+            if pb >= 0:
+                _add_to_parent(ab, k, pb)
     for k in range(nf):
-        if fused_frame(model, k):
+        if fused_frame(model, k) or model.frame_i[k, FRAME_BODY] != k:
             continue
         p = model.frame_i[k, FRAME_PARENT]
-        aw = ab[p, AB_AW] if p >= 0 else 0.0
-        ax = ab[p, AB_AX] if p >= 0 else 0.0
-        ay = ab[p, AB_AY] if p >= 0 else 0.0
+        pb = model.frame_i[p, FRAME_BODY] if p >= 0 else -1
+        aw = ab[pb, AB_AW] if pb >= 0 else 0.0
+        ax = ab[pb, AB_AX] if pb >= 0 else 0.0
+        ay = ab[pb, AB_AY] if pb >= 0 else 0.0
         col = data.colmap[k]
         if col >= 0:
             w, vx, vy = unit_twist(data, k)

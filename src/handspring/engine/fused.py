@@ -78,6 +78,7 @@ from handspring.engine.model import (
     DRIVER_SOURCE,
     DRIVER_TIME,
     DRIVER_TYPE,
+    FRAME_BODY,
     FRAME_COM_X,
     FRAME_COM_Y,
     FRAME_INERTIA,
@@ -122,6 +123,13 @@ FusedModel = NamedTuple("FusedModel", [*Model.__annotations__.items(), ("frame_f
 def plain_model(model):
     """The model with every frame integrated (a FusedModel's Model fields; a Model as it is)."""
     return Model(*model[: len(Model._fields)]) if isinstance(model, FusedModel) else model
+
+
+def fused_frames(model) -> np.ndarray:
+    """(nf,) bool: the frames of the model's fused subtrees (none for a plain Model)."""
+    if isinstance(model, FusedModel):
+        return model.frame_fused >= 0
+    return np.zeros(model.n_frame, bool)
 
 
 def _is_fused_type(model) -> bool:
@@ -194,11 +202,15 @@ def _fused_values(model, data, t):
 @kernel(inline=True)
 def _add_fused_bodies(model, data, with_bias):
     """Each fused subtree's spatial inertia (and, ``with_bias``, the wrench that gives it its
-    known motion against gravity) added to its attachment frame's rows of ``data.aba``."""
+    known motion against gravity) added to its attachment frame's body's rows of ``data.aba``
+    (the frame itself unless it is welded to its parent, :mod:`handspring.engine.welds`)."""
     ab = data.aba
     fr = data.frame
     for z in range(model.fused_i.shape[0]):
         p = model.fused_i[z, FUSED_ATTACH]
+        b = model.frame_i[p, FRAME_BODY]
+        if b < 0:  # attached to a frame welded to the world: its wrench goes to the world
+            continue
         f = data.mats[0, z]
         mass = f[FZ_MASS]
         c = fr[p, FR_COS]
@@ -207,11 +219,11 @@ def _add_fused_bodies(model, data, with_bias):
         oy = fr[p, FR_Y]
         ux = c * f[FZ_MCX] - s * f[FZ_MCY]
         uy = s * f[FZ_MCX] + c * f[FZ_MCY]
-        ab[p, AB_I00] += f[FZ_J] + 2.0 * (ox * ux + oy * uy) + mass * (ox * ox + oy * oy)
-        ab[p, AB_I01] -= mass * oy + uy
-        ab[p, AB_I02] += mass * ox + ux
-        ab[p, AB_I11] += mass
-        ab[p, AB_I22] += mass
+        ab[b, AB_I00] += f[FZ_J] + 2.0 * (ox * ux + oy * uy) + mass * (ox * ox + oy * oy)
+        ab[b, AB_I01] -= mass * oy + uy
+        ab[b, AB_I02] += mass * ox + ux
+        ab[b, AB_I11] += mass
+        ab[b, AB_I22] += mass
         if not with_bias:
             continue
         vx = c * f[FZ_MCDX] - s * f[FZ_MCDY]
@@ -225,9 +237,9 @@ def _add_fused_bodies(model, data, with_bias):
         fx = mass * ex - al * uy - om * om * ux - 2.0 * om * vy + wx
         fy = mass * ey + al * ux - om * om * uy + 2.0 * om * vx + wy
         n_p = ux * ey - uy * ex + al * f[FZ_J] + 2.0 * om * f[FZ_K] + f[FZ_L]
-        ab[p, AB_PZ] += n_p + ox * fy - oy * fx
-        ab[p, AB_PX] += fx
-        ab[p, AB_PY] += fy
+        ab[b, AB_PZ] += n_p + ox * fy - oy * fx
+        ab[b, AB_PX] += fx
+        ab[b, AB_PY] += fy
 
 
 # --------------------------------------------------------------------------------------------- tables

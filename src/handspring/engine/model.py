@@ -59,10 +59,11 @@ SPRING_COORDINATE = 0  # generalised spring-damper on one coordinate
 
 # column indices of the packed per-object tables (one row per object)
 # frame_i
-FRAME_PARENT, FRAME_JOINT, FRAME_FREE_INDEX = 0, 1, 2
+FRAME_PARENT, FRAME_JOINT, FRAME_FREE_INDEX, FRAME_BODY = 0, 1, 2, 3
 # frame_f
 (FRAME_OFFSET_X, FRAME_OFFSET_Y, FRAME_ANGLE0, FRAME_AXIS_X, FRAME_AXIS_Y, FRAME_MASS,
- FRAME_COM_X, FRAME_COM_Y, FRAME_INERTIA, FRAME_DRIVER_VALUE) = range(10)
+ FRAME_COM_X, FRAME_COM_Y, FRAME_INERTIA, FRAME_DRIVER_VALUE, FRAME_BODY_MASS, FRAME_BODY_COM_X,
+ FRAME_BODY_COM_Y, FRAME_BODY_INERTIA) = range(14)
 # driver_i
 DRIVER_TYPE, DRIVER_SOURCE, DRIVER_BREAK_ADR, DRIVER_COEF_ADR, DRIVER_NUM = range(5)
 # spring_i / spring_f
@@ -114,10 +115,14 @@ class Model(NamedTuple):
     n_aux: int  # first-order states after [q_free, q̇_free] (contractile angles of series elastic actuators)
     gravity: np.ndarray  # (2,) m/s², world frame
 
-    frame_i: np.ndarray  # (nf, 3) int: parent (-1 world), joint type JOINT_*, free column (-1 prescribed)
-    frame_f: np.ndarray  # (nf, 10): joint offset (m, parent frame) x, y; angle0 (rad);
+    frame_i: np.ndarray  # (nf, 4) int: parent (-1 world), joint type JOINT_*, free column (-1 prescribed),
+    #                       body of the articulated-body solve (k itself, or for a frame welded to its
+    #                       parent the body it is welded into, -1 the world; engine.welds)
+    frame_f: np.ndarray  # (nf, 14): joint offset (m, parent frame) x, y; angle0 (rad);
     #                       prismatic axis x, y (parent frame); mass (kg); CoM x, y (m, own frame);
-    #                       inertia (kg·m² about the CoM); driver constant value
+    #                       inertia (kg·m² about the CoM); driver constant value; the body's mass,
+    #                       CoM x, y and inertia with every frame welded into it (own frame; zero
+    #                       for a welded frame; engine.welds)
     free_coord: np.ndarray  # (nfree,) int, coordinate of each free column
     frame_ancestors: np.ndarray  # (nf, max depth) int: frames from the root down to k (k last), -1 padded;
     #                              only their coordinates move frame k (Jacobian sparsity)

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from handspring.engine import model as m
-from handspring.engine.fused import fuse_prescribed_subtrees
+from handspring.engine.fused import fuse_prescribed_subtrees, fused_frames
+from handspring.engine.welds import merge_welded_frames
 from handspring.errors import InputError
 from handspring.spec.elements import (
     Body,
@@ -232,10 +233,11 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
     bodies = [f.body or Body(f.coord) for f in frames]
     driver_value = drv.pop("driver_value")
     frame_f = np.array(
-        [(*f.offset, f.angle0, *f.axis, b.mass, *b.com, b.inertia, v) for f, b, v in zip(frames, bodies, driver_value)],
+        [(*f.offset, f.angle0, *f.axis, b.mass, *b.com, b.inertia, v, b.mass, *b.com, b.inertia)
+         for f, b, v in zip(frames, bodies, driver_value)],
         float,
-    ).reshape(n, 10)
-    frame_i = np.stack([parent, np.array([f.kind for f in frames], np.int64), free_index], axis=1)
+    ).reshape(n, 14)
+    frame_i = np.stack([parent, np.array([f.kind for f in frames], np.int64), free_index, np.arange(n)], axis=1)
     chains = []
     for k in range(n):
         chain = [k]
@@ -254,6 +256,7 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
     )
     if fuse:
         model = fuse_prescribed_subtrees(model)
+    model = merge_welded_frames(model, skip=fused_frames(model))
     index = ModelIndex(
         coordinates=tuple(names),
         frames={k: v for k, v in frame_of.items() if not k.startswith("@")},
