@@ -7,7 +7,7 @@ defaults to 1e-12 s.
 
 from __future__ import annotations
 
-from handspring.engine.forward import rhs_outlined
+from handspring.engine.forward import forward_kinematics, rhs_outlined
 from handspring.engine.jit import kernel
 from handspring.engine.modes import event_values
 from handspring.integrate.steppers import dense_eval
@@ -15,9 +15,13 @@ from handspring.integrate.steppers import dense_eval
 
 @kernel
 def event_at(method, model, data, t, y_old, y_end, K, h, theta, mode, e, ytmp, ftmp, g):
-    """g_e at t + θh on the dense output of the step (one RHS evaluation)."""
+    """g_e at t + θh on the dense output of the step. A contact event (e < n_contact: the
+    signed gap) needs the kinematic stages only; a friction event one RHS evaluation."""
     dense_eval(method, y_old, y_end, K, h, theta, ytmp)
-    rhs_outlined(model, data, t + theta * h, ytmp, mode, ftmp)
+    if e < model.n_contact:
+        forward_kinematics(model, data, t + theta * h, ytmp)
+    else:
+        rhs_outlined(model, data, t + theta * h, ytmp, mode, ftmp)
     event_values(model, data, mode, g)
     return g[e]
 
@@ -40,7 +44,8 @@ def locate_root(method, model, data, t, y_old, y_end, K, h, mode, e, g_a, g_b, t
         if not (a < c < b):
             c = 0.5 * (a + b)
         fc = event_at(method, model, data, t, y_old, y_end, K, h, c, mode, e, ytmp, ftmp, g)
-        counters[2] += 1
+        if e >= model.n_contact:
+            counters[2] += 1  # a right-hand side (a contact event's kinematics are not counted)
         counters[3] += 1
         if fc > 0.0:
             a = c
