@@ -23,6 +23,7 @@ from handspring.actuators.series_elastic import (
     PLATEAU_SLOPE_FRACTION,
     contractile_velocity,
     contractile_velocity_at,
+    contractile_velocity_pair,
     plateau,
     stable_torque,
     stable_velocity_factor,
@@ -508,6 +509,36 @@ def test_nan_guess_does_not_poison_the_solution():
     good = gen.solve(275.5, 1.0, 116.0, 0.0)
     for guess in (float("nan"), float("inf"), -float("inf")):
         assert gen.solve(275.5, 1.0, 116.0, guess) == pytest.approx(good, abs=1e-9)
+
+
+@pytest.mark.parametrize("joint", GENERATOR_JOINTS)
+def test_pair_of_solves_equals_each_solve_alone(joint):
+    """``contractile_velocity_pair`` (the engine's extensor and flexor solves, taken side by
+    side) returns, to the bit, what ``contractile_velocity_at`` returns for each alone, over
+    2000 random cases per joint: torques from -10 N·m (no torque) to 1.5 × the capacity at
+    the floor (the floor case), activations down to 1e-320 (no capacity), CE angles ±60° about
+    the optimum, guesses anywhere in ±2500 °/s or NaN, seeds remembered or not."""
+    ext, flex = GENERATORS[(joint, "extensor")], GENERATORS[(joint, "flexor")]
+    rng = np.random.default_rng(7)
+
+    def case(gen):
+        theta = gen.p[TG_THETA_OPT] + rng.uniform(-60.0, 60.0)
+        a = rng.choice([rng.uniform(0.0, 1.0), 1e-320])
+        torque = rng.uniform(-10.0, 1.5 * a * torque_angle(theta, gen.p) * gen.f_tilde(gen.floor)[0] + 1.0)
+        guess = rng.choice([rng.uniform(-2500.0, 2500.0), np.nan])
+        remembered = rng.uniform() < 0.7
+        guess_f = gen.f_tilde(guess)[0] if remembered and np.isfinite(guess) else 0.0
+        guess_df = -rng.uniform(0.01, 5.0) if remembered else 0.0
+        return (torque, a, theta, gen.p, gen.w_peak, gen.f_peak, gen.slope, gen.floor, guess, guess_f, guess_df)
+
+    kinds = set()
+    for _ in range(2000):
+        args_e, args_f = case(ext), case(flex)
+        alone = contractile_velocity_at(*args_e) + contractile_velocity_at(*args_f)
+        assert contractile_velocity_pair(*args_e, *args_f) == alone
+        kinds.update(("no torque" if args[0] <= 0.0 else "floor" if w == args[7] else "root")
+                     for args, w in ((args_e, alone[0]), (args_f, alone[3])))
+    assert kinds == {"no torque", "floor", "root"}
 
 
 @pytest.mark.parametrize("model_number", [2, 3])

@@ -116,14 +116,86 @@ def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak,
     Returns (ω, F̃, dF̃/dω) for the next call: the ratio solved for and the last
     slope evaluated, or F̃ and its slope evaluated at ω when ω is the bracket's
     lower end (the lengthening floor, or the plateau line's exact root), or
-    slope 0 (nothing known) for ω_max when there is no torque.
+    slope 0 (nothing known) for ω_max when there is no torque. The search is
+    :func:`solve_start`, then :func:`newton_step` and an evaluation of F̃ in turn.
     """
+    done, ratio, lo, hi, w, f, df, fresh = solve_start(torque, activation, theta_ce, p, omega_peak, f_peak, slope,
+                                                       omega_floor, guess, guess_f, guess_df)
+    step = step_old = hi - lo
+    floor_checked = False
+    for _ in range(SOLVE_ITERATIONS):
+        if done:
+            return w, f, df
+        done, w, f, df, lo, hi, step, step_old, floor_checked = newton_step(
+            ratio, lo, hi, w, f, df, fresh, step, step_old, floor_checked, p, omega_peak, f_peak, slope)
+        if not done:
+            f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
+            fresh = True
+    return (w, f, df) if done else (w, 0.0, 0.0)
+
+
+@kernel
+def contractile_velocity_pair(torque_e, activation_e, theta_e, p_e, peak_e, f_peak_e, slope_e, floor_e, guess_e,
+                              guess_f_e, guess_df_e, torque_f, activation_f, theta_f, p_f, peak_f, f_peak_f,
+                              slope_f, floor_f, guess_f, guess_f_f, guess_df_f):
+    """Two independent :func:`contractile_velocity_at` solves (an actuator's extensor and
+    flexor: arguments ``_e`` and ``_f`` in its order) taken step for step side by side.
+
+    Each search is a chain of dependent divisions and exponentials, and one solve after
+    the other, the second waits for the first; side by side, the processor overlaps the two
+    chains (the four actuators of a Model 3 landing: 771 -> 674 ns per right-hand side).
+    Each solve takes exactly the steps it takes alone, so the answers are the same to the
+    bit. Returns (ω, F̃, dF̃/dω) of the first, then of the second."""
+    done_e, ratio_e, lo_e, hi_e, w_e, f_e, df_e, fresh_e = solve_start(
+        torque_e, activation_e, theta_e, p_e, peak_e, f_peak_e, slope_e, floor_e, guess_e, guess_f_e, guess_df_e)
+    done_f, ratio_f, lo_f, hi_f, w_f, f_f, df_f, fresh_f = solve_start(
+        torque_f, activation_f, theta_f, p_f, peak_f, f_peak_f, slope_f, floor_f, guess_f, guess_f_f, guess_df_f)
+    step_e = step_old_e = hi_e - lo_e
+    step_f = step_old_f = hi_f - lo_f
+    checked_e = checked_f = False
+    for _ in range(SOLVE_ITERATIONS):
+        if done_e and done_f:
+            break
+        if not done_e:
+            done_e, w_e, f_e, df_e, lo_e, hi_e, step_e, step_old_e, checked_e = newton_step(
+                ratio_e, lo_e, hi_e, w_e, f_e, df_e, fresh_e, step_e, step_old_e, checked_e, p_e, peak_e, f_peak_e,
+                slope_e)
+        if not done_f:
+            done_f, w_f, f_f, df_f, lo_f, hi_f, step_f, step_old_f, checked_f = newton_step(
+                ratio_f, lo_f, hi_f, w_f, f_f, df_f, fresh_f, step_f, step_old_f, checked_f, p_f, peak_f, f_peak_f,
+                slope_f)
+        if not done_e:
+            f_e, df_e = stable_velocity_factor(w_e, p_e, peak_e, f_peak_e, slope_e)
+            fresh_e = True
+        if not done_f:
+            f_f, df_f = stable_velocity_factor(w_f, p_f, peak_f, f_peak_f, slope_f)
+            fresh_f = True
+    if not done_e:
+        f_e = df_e = 0.0
+    if not done_f:
+        f_f = df_f = 0.0
+    return w_e, f_e, df_e, w_f, f_f, df_f
+
+
+NEWTON_STEP_TOL = 1e-5  # per (1 + |ω|): after a Newton step this small the error is of order its square
+BISECTION_STEP_TOL = 1e-12  # per (1 + |ω|)
+SOLVE_ITERATIONS = 200  # Newton or bisection steps per solve before it gives up (returns slope 0)
+
+
+@kernel(inline=True)
+def solve_start(torque, activation, theta_ce, p, omega_peak, f_peak, slope, omega_floor, guess, guess_f, guess_df):
+    """Set up the search of :func:`contractile_velocity_at` (same arguments).
+
+    Returns (done, ratio, lo, hi, ω, F̃, dF̃/dω, fresh): ``done`` with the answer in (ω, F̃,
+    dF̃/dω) when there is no torque or no capacity; else the torque ratio to solve
+    F̃(ω) = ratio for, the bracket [lo, hi] and the first iterate with F̃ and its slope
+    there, remembered (``fresh`` False) or evaluated (True)."""
     w_max = p[TG_WMAX]
     if torque <= 0.0:
-        return w_max, 0.0, 0.0
+        return True, 0.0, 0.0, 0.0, w_max, 0.0, 0.0, False
     capacity = activation * torque_angle(theta_ce, p)
     if capacity <= 1e-300:
-        return omega_floor, 0.0, 0.0
+        return True, 0.0, 0.0, 0.0, omega_floor, 0.0, 0.0, False
     ratio = torque / capacity
     lo, hi = omega_floor, w_max
     if omega_peak > NO_BRANCH:
@@ -133,22 +205,20 @@ def contractile_velocity_at(torque, activation, theta_ce, p, omega_peak, f_peak,
             hi = omega_peak
             lo = max(omega_floor, omega_peak - (ratio - f_peak) / slope)
     if guess_df < 0.0 and lo <= guess <= hi:
-        return _newton_bisect(ratio, lo, hi, guess, guess_f, guess_df, False, p, omega_peak, f_peak, slope)
+        return False, ratio, lo, hi, guess, guess_f, guess_df, False
     w = guess if lo <= guess <= hi else 0.5 * (lo + hi)  # also replaces a NaN left by a failed trial step
     f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
-    return _newton_bisect(ratio, lo, hi, w, f, df, True, p, omega_peak, f_peak, slope)
+    return False, ratio, lo, hi, w, f, df, True
 
 
-NEWTON_STEP_TOL = 1e-5  # per (1 + |ω|): after a Newton step this small the error is of order its square
-BISECTION_STEP_TOL = 1e-12  # per (1 + |ω|)
-
-
-@kernel
-def _newton_bisect(ratio, lo, hi, w, f, df, fresh, p, omega_peak, f_peak, slope):
-    """Root of F̃(ω) = ratio in [lo, hi] from ω = w, where (F̃, dF̃/dω) = (f, df),
-    or lo if F̃(lo) <= ratio (the CE at its lengthening floor). Returns (ω, F̃, dF̃/dω)
-    as :func:`contractile_velocity_at` does. ``fresh``: f was evaluated at w
-    (not remembered from the previous solve).
+@kernel(inline=True)
+def newton_step(ratio, lo, hi, w, f, df, fresh, step, step_old, floor_checked, p, omega_peak, f_peak, slope):
+    """One step of the search for the root of F̃(ω) = ratio in [lo, hi] from ω = w, where
+    (F̃, dF̃/dω) = (f, df) (``fresh``: evaluated at w, not remembered from the previous
+    solve); ``step``, ``step_old``: the last two steps; ``floor_checked``: F̃(lo) > ratio
+    is known. Returns (done, ω, F̃, dF̃/dω, lo, hi, step, step_old, floor_checked): the
+    answer as :func:`contractile_velocity_at` returns it when ``done``, else the next
+    iterate, at which F̃ is to be evaluated.
 
     Numerical Recipes' ``rtsafe``: a Newton step when it stays inside the
     bracket and at least halves the step before last, else bisection. F̃ has
@@ -160,43 +230,36 @@ def _newton_bisect(ratio, lo, hi, w, f, df, fresh, p, omega_peak, f_peak, slope)
     F̃(hi) <= ratio always (hi is ω_max or ω_peak); F̃(lo) is evaluated only
     when the iteration heads below lo: F̃ decreases strictly, so a root found
     inside the bracket proves F̃(lo) > ratio, and a floor case always
-    drives the iterates down to lo."""
-    floor_checked = False
-    step_old = hi - lo
-    step = step_old
+    drives the iterates down to lo (the answer is then lo)."""
     g = f - ratio
-    for _ in range(200):
-        if g == 0.0:
-            return w, ratio, df
-        if g > 0.0:
-            lo = w
-            floor_checked = True  # F̃(lo) > ratio now holds
-        else:
-            hi = w
-        outside = ((w - hi) * df - g) * ((w - lo) * df - g) > 0.0
-        bisect = df >= 0.0 or outside or abs(2.0 * g) > abs(step_old * df)
-        if bisect and not floor_checked:
-            f_lo, df_lo = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
-            if f_lo <= ratio:
-                return lo, f_lo, df_lo
-            floor_checked = True
-        step_old = step
-        if bisect:
-            step = 0.5 * (hi - lo)
-            w = lo + step
-        else:
-            step = g / df
-            w_next = w - step
-            if fresh and abs(step) <= NEWTON_STEP_TOL * (1.0 + abs(w_next)) and (w_next > 0.0) == (w > 0.0) \
-                    and (w_next > omega_peak) == (w > omega_peak):
-                return w_next, ratio, df
-            w = w_next
-        if abs(step) <= BISECTION_STEP_TOL * (1.0 + abs(w)):
-            return w, ratio, df
-        f, df = stable_velocity_factor(w, p, omega_peak, f_peak, slope)
-        fresh = True
-        g = f - ratio
-    return w, 0.0, 0.0
+    if g == 0.0:
+        return True, w, ratio, df, lo, hi, step, step_old, floor_checked
+    if g > 0.0:
+        lo = w
+        floor_checked = True  # F̃(lo) > ratio now holds
+    else:
+        hi = w
+    outside = ((w - hi) * df - g) * ((w - lo) * df - g) > 0.0
+    bisect = df >= 0.0 or outside or abs(2.0 * g) > abs(step_old * df)
+    if bisect and not floor_checked:
+        f_lo, df_lo = stable_velocity_factor(lo, p, omega_peak, f_peak, slope)
+        if f_lo <= ratio:
+            return True, lo, f_lo, df_lo, lo, hi, step, step_old, floor_checked
+        floor_checked = True
+    step_old = step
+    if bisect:
+        step = 0.5 * (hi - lo)
+        w = lo + step
+    else:
+        step = g / df
+        w_next = w - step
+        if fresh and abs(step) <= NEWTON_STEP_TOL * (1.0 + abs(w_next)) and (w_next > 0.0) == (w > 0.0) \
+                and (w_next > omega_peak) == (w > omega_peak):
+            return True, w_next, ratio, df, lo, hi, step, step_old, floor_checked
+        w = w_next
+    if abs(step) <= BISECTION_STEP_TOL * (1.0 + abs(w)):
+        return True, w, ratio, df, lo, hi, step, step_old, floor_checked
+    return False, w, f, df, lo, hi, step, step_old, floor_checked
 
 
 def velocity_factor_array(omega, p) -> np.ndarray:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 
 from handspring.actuators.activation import activation
-from handspring.actuators.series_elastic import contractile_velocity_at, stable_torque
+from handspring.actuators.series_elastic import contractile_velocity_pair, stable_torque
 from handspring.actuators.torque_generator import max_voluntary_torque
 from handspring.engine.data import (
     ACTD_EXTENSOR,
@@ -79,11 +79,10 @@ def _series_elastic_torques(model, data, i, theta, a_e, a_f):
     flex = p[ACT_FLEXOR:ACT_FLEXOR + 10]
     pe, pf = ACT_PLATEAU, ACT_PLATEAU + PLATEAU_COLUMNS  # extensor and flexor plateau columns
     aux = data.aux
-    w_e, f_e, df_e = contractile_velocity_at(
+    w_e, f_e, df_e, w_f, f_f, df_f = contractile_velocity_pair(
         t_e, a_e, ce_e * RAD_TO_DEG, ext, p[pe + PLATEAU_PEAK], p[pe + PLATEAU_F_PEAK], p[pe + PLATEAU_SLOPE],
         p[ACT_OMEGA_FLOOR], data.actuator[i, ACTD_OMEGA_EXTENSOR], aux[AUX_SOLVED_RATIO, adr],
-        aux[AUX_SOLVED_SLOPE, adr])
-    w_f, f_f, df_f = contractile_velocity_at(
+        aux[AUX_SOLVED_SLOPE, adr],
         t_f, a_f, ce_f * RAD_TO_DEG, flex, p[pf + PLATEAU_PEAK], p[pf + PLATEAU_F_PEAK], p[pf + PLATEAU_SLOPE],
         p[ACT_OMEGA_FLOOR + 1], data.actuator[i, ACTD_OMEGA_FLEXOR], aux[AUX_SOLVED_RATIO, adr + 1],
         aux[AUX_SOLVED_SLOPE, adr + 1])
