@@ -11,7 +11,8 @@ before touchdown) to take-off — with
   ``solve_ivp`` DOP853 and RK45 drive the steps),
 
 all at the same tolerances (the default ``SimulationOptions``), each after a
-warm-up, median / min / IQR over ``--repeat`` runs. The time of a simulation
+warm-up, median / min / IQR over ``--repeat`` runs, timed side by side (each
+round runs every backend once). The time of a simulation
 is the wall clock around the call (buffers, the compiled loop and the switch
 list for ``run``). Also times one right-hand-side evaluation inside a
 compiled loop (100 000 calls) and through a Python call.
@@ -92,18 +93,22 @@ def machine_info() -> dict:
 # --------------------------------------------------------------------------- timing
 
 
-def time_calls(fn, repeat: int, warmup: int = 2):
-    """Wall-clock seconds of ``repeat`` calls of fn() after ``warmup`` calls; returns (times, last result)."""
-    result = None
+def time_interleaved(fns, repeat: int, warmup: int = 2):
+    """Wall-clock seconds of ``repeat`` calls of each fn() after ``warmup`` calls each, one call
+    of every fn per round, so that a slow phase of the shared machine slows all alike.
+    Returns per fn (times, the results' own wall times, last result)."""
+    results = [None] * len(fns)
     for _ in range(warmup):
-        result = fn()
-    times, inner = [], []
+        results = [fn() for fn in fns]
+    times = [[] for _ in fns]
+    inner = [[] for _ in fns]
     for _ in range(repeat):
-        start = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - start)
-        inner.append(result.wall_time_s)
-    return np.array(times), np.array(inner), result
+        for k, fn in enumerate(fns):
+            start = time.perf_counter()
+            results[k] = fn()
+            times[k].append(time.perf_counter() - start)
+            inner[k].append(results[k].wall_time_s)
+    return [(np.array(t), np.array(w), r) for t, w, r in zip(times, inner, results)]
 
 
 def summary(times) -> dict:
@@ -352,8 +357,8 @@ def main(argv=None) -> int:
         ("SciPy RK45, two-state", two, scipy("RK45")),
     ]
     rows = []
-    for name, setup, fn in backends:
-        times, inner, traj = time_calls(fn, args.repeat)
+    timed = time_interleaved([fn for _, _, fn in backends], args.repeat)
+    for (name, setup, _), (times, inner, traj) in zip(backends, timed):
         row = {"backend": name, **summary(times), "n_steps": traj.n_steps, "n_rejected": traj.n_rejected,
                "n_rhs": traj.n_rhs, **outcome(setup, traj)}
         row["us_per_rhs"] = 1e3 * row["median_ms"] / traj.n_rhs
