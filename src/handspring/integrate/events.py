@@ -7,21 +7,38 @@ defaults to 1e-12 s.
 
 from __future__ import annotations
 
+from handspring.engine.data import FRI_VT
 from handspring.engine.forward import forward_kinematics, rhs_outlined
 from handspring.engine.jit import kernel
+from handspring.engine.model import FRICTION_KIND, FRICTION_STATE_STICK, FRICTION_TWO_STATE
 from handspring.engine.modes import event_values
+from handspring.forces.friction import reference_velocity
 from handspring.integrate.steppers import dense_eval
+
+
+@kernel(inline=True)
+def needs_forces(model, mode, e):
+    """Whether event e reads forces: a sticking two-state element's margin μ_s ΣR_n - |F_s|.
+    Every other event function is a gap or a tangential velocity (:func:`event_values`)."""
+    nc = model.n_contact
+    if e < nc or e >= nc + model.n_friction:
+        return False
+    r = e - nc
+    return model.friction_i[r, FRICTION_KIND] == FRICTION_TWO_STATE and mode[nc + r] == FRICTION_STATE_STICK
 
 
 @kernel
 def event_at(method, model, data, t, y_old, y_end, K, h, theta, mode, e, ytmp, ftmp, g):
-    """g_e at t + θh on the dense output of the step. A contact event (e < n_contact: the
-    signed gap) needs the kinematic stages only; a friction event one RHS evaluation."""
+    """g_e at t + θh on the dense output of the step: one RHS evaluation if the event reads
+    forces (:func:`needs_forces`), else the kinematic stages and the friction elements'
+    reference velocities only (the same values the RHS computes)."""
     dense_eval(method, y_old, y_end, K, h, theta, ytmp)
-    if e < model.n_contact:
-        forward_kinematics(model, data, t + theta * h, ytmp)
-    else:
+    if needs_forces(model, mode, e):
         rhs_outlined(model, data, t + theta * h, ytmp, mode, ftmp)
+    else:
+        forward_kinematics(model, data, t + theta * h, ytmp)
+        for r in range(model.n_friction):
+            data.friction[r, FRI_VT] = reference_velocity(model, data, r)
     event_values(model, data, mode, g)
     return g[e]
 
@@ -44,8 +61,8 @@ def locate_root(method, model, data, t, y_old, y_end, K, h, mode, e, g_a, g_b, t
         if not (a < c < b):
             c = 0.5 * (a + b)
         fc = event_at(method, model, data, t, y_old, y_end, K, h, c, mode, e, ytmp, ftmp, g)
-        if e >= model.n_contact:
-            counters[2] += 1  # a right-hand side (a contact event's kinematics are not counted)
+        if needs_forces(model, mode, e):
+            counters[2] += 1  # a right-hand side (the kinematics-only evaluations are not counted)
         counters[3] += 1
         if fc > 0.0:
             a = c
