@@ -32,7 +32,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +42,7 @@ except ImportError:  # pragma: no cover
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_vault import machine_info  # noqa: E402
+from bench_vault import machine_info, time_interleaved  # noqa: E402
 
 from handspring.engine.data import make_data  # noqa: E402
 from handspring.engine.forward import rhs  # noqa: E402
@@ -65,35 +64,19 @@ def relative_errors(a: dict, ref: dict) -> float:
     return max(abs(a[k] - ref[k]) / abs(ref[k]) for k in ref)
 
 
-def interleaved_ms(backends: dict, repeat: int) -> tuple[dict, dict]:
-    """Median wall time (ms) and last result of each backend, timed side by side.
-
-    ``backends``: name -> (callable, runs per round). After one warm-up call each,
-    every round runs each backend its number of times, so a slow phase of the
-    shared machine slows every backend alike and the ratios stay put;
-    ``repeat`` rounds."""
-    results = {name: fn() for name, (fn, _) in backends.items()}
-    times = {name: [] for name in backends}
-    for _ in range(repeat):
-        for name, (fn, runs) in backends.items():
-            for _ in range(runs):
-                start = time.perf_counter()
-                results[name] = fn()
-                times[name].append(time.perf_counter() - start)
-    return {name: 1e3 * float(np.median(t)) for name, t in times.items()}, results
-
-
 def bench_case(params, vault: str, model: int, repeat: int) -> dict:
-    """One landing: the compiled and SciPy runs interleaved (:func:`interleaved_ms`, rounds as
-    the module docstring says), and the accuracy against rtol 1e-10."""
+    """One landing: the compiled and SciPy runs timed side by side (``bench_vault.time_interleaved``,
+    rounds as the module docstring says), and the accuracy against rtol 1e-10."""
     setup = setup_landing(params, vault, model)
     options = landing_options()
     args = (setup.model, setup.y0, setup.mode0, 0.0, DURATION, options)
     rounds = max(3, repeat // 2)
-    backends = {"compiled": (lambda: run(*args, index=setup.index), -(-repeat // rounds))}
-    for method in ("DOP853", "RK45"):
-        backends[method] = (lambda m=method: run_scipy(*args, index=setup.index, method=m), 1)
-    ms, results = interleaved_ms(backends, rounds)
+    names = ("compiled", "DOP853", "RK45")
+    fns = [lambda: run(*args, index=setup.index)] + [
+        lambda m=method: run_scipy(*args, index=setup.index, method=m) for method in names[1:]]
+    timed = time_interleaved(fns, rounds, warmup=1, calls=[-(-repeat // rounds), 1, 1])
+    ms = {name: 1e3 * float(np.median(times)) for name, (times, _, _) in zip(names, timed)}
+    results = {name: result for name, (_, _, result) in zip(names, timed)}
     traj = results["compiled"]
     ref = run(*args[:5], landing_options(rtol=1e-10, atol=1e-12), index=setup.index)
     out = {"vault": vault, "model": model, "compiled_ms": ms["compiled"], "n_steps": traj.n_steps,

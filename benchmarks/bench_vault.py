@@ -93,21 +93,24 @@ def machine_info() -> dict:
 # --------------------------------------------------------------------------- timing
 
 
-def time_interleaved(fns, repeat: int, warmup: int = 2):
-    """Wall-clock seconds of ``repeat`` calls of each fn() after ``warmup`` calls each, one call
-    of every fn per round, so that a slow phase of the shared machine slows all alike.
-    Returns per fn (times, the results' own wall times, last result)."""
+def time_interleaved(fns, rounds: int, warmup: int = 2, calls=None):
+    """Wall-clock seconds of each fn() timed side by side after ``warmup`` calls each: every
+    one of ``rounds`` rounds calls each fn ``calls[k]`` times (default once), so that a slow
+    phase of the shared machine slows all alike. Returns per fn (times, the results' own wall
+    times, last result)."""
+    calls = calls or [1] * len(fns)
     results = [None] * len(fns)
     for _ in range(warmup):
         results = [fn() for fn in fns]
     times = [[] for _ in fns]
     inner = [[] for _ in fns]
-    for _ in range(repeat):
+    for _ in range(rounds):
         for k, fn in enumerate(fns):
-            start = time.perf_counter()
-            results[k] = fn()
-            times[k].append(time.perf_counter() - start)
-            inner[k].append(results[k].wall_time_s)
+            for _ in range(calls[k]):
+                start = time.perf_counter()
+                results[k] = fn()
+                times[k].append(time.perf_counter() - start)
+                inner[k].append(results[k].wall_time_s)
     return [(np.array(t), np.array(w), r) for t, w, r in zip(times, inner, results)]
 
 

@@ -12,7 +12,7 @@
   (composite rigid bodies, every frame with its own mass) to 1e-11 relative at random states;
   with a fused subtree hanging from a welded frame too.
 * Along a whole Model 3 landing the right-hand side equals the unmerged model's to 1e-10 (measured
-  1.9e-12: the merged sums round differently).
+  2.7e-12: the merged sums round differently).
 """
 
 from __future__ import annotations
@@ -194,4 +194,4 @@ def test_landing_right_hand_side_unchanged_along_a_landing():
         assert rhs_outlined(merged, make_data(merged), t, y, mode, a) == 0
         assert rhs_outlined(plain, make_data(plain), t, y, mode, b) == 0
         worst = max(worst, float(np.max(np.abs(a - b) / (1.0 + np.abs(b)))))
-    assert worst < 1e-10  # measured: 1.9e-12 (the merged sums round differently)
+    assert worst < 1e-10  # measured: 2.7e-12 (the merged sums round differently)

@@ -54,6 +54,21 @@ def _rotate(angle: float, x: float, y: float) -> tuple[float, float]:
     return c * x - s * y, s * x + c * y
 
 
+OWN_COLUMNS = [FRAME_MASS, FRAME_COM_X, FRAME_COM_Y, FRAME_INERTIA]
+BODY_COLUMNS = [FRAME_BODY_MASS, FRAME_BODY_COM_X, FRAME_BODY_COM_Y, FRAME_BODY_INERTIA]
+
+
+def _rigid_union(f, pose, members) -> tuple[float, float, float, float]:
+    """Mass (kg), CoM x, y (m) and inertia about that CoM (kg·m²) of the frames ``members``
+    as one body, each frame placed by its ``pose`` (angle, origin x, y) in the body's frame."""
+    m = f[members, FRAME_MASS]
+    c = np.array([_rotate(pose[k, 0], f[k, FRAME_COM_X], f[k, FRAME_COM_Y]) for k in members]) + pose[members, 1:]
+    total = float(m.sum())
+    com = m @ c / total if total > 0.0 else np.zeros(2)
+    inertia = float(f[members, FRAME_INERTIA].sum() + m @ ((c - com) ** 2).sum(axis=1))
+    return total, float(com[0]), float(com[1]), inertia
+
+
 def merge_welded_frames(model, skip=None):
     """``model`` with its ``FRAME_BODY`` and ``FRAME_BODY_*`` columns set: every frame
     whose coordinate is a constant (and that is not in ``skip``, a boolean mask of frames
@@ -83,33 +98,12 @@ def merge_welded_frames(model, skip=None):
             angle += q
         rx, ry = _rotate(pose[p, 0], ox, oy)
         pose[k] = (pose[p, 0] + angle, pose[p, 1] + rx, pose[p, 2] + ry)
-    # per body: mass, first moment and second moment about the body's origin
-    m = np.zeros(nf)
-    first = np.zeros((nf, 2))
-    second = np.zeros(nf)
-    for k in range(nf):
-        b = body[k]
-        if b < 0:
-            continue
-        cx, cy = _rotate(pose[k, 0], f[k, FRAME_COM_X], f[k, FRAME_COM_Y])
-        cx += pose[k, 1]
-        cy += pose[k, 2]
-        mk = f[k, FRAME_MASS]
-        m[b] += mk
-        first[b] += (mk * cx, mk * cy)
-        second[b] += f[k, FRAME_INERTIA] + mk * (cx * cx + cy * cy)
-    frame_f = f.copy()
     frame_i = model.frame_i.copy()
     frame_i[:, FRAME_BODY] = body
-    com = np.divide(first, m[:, None], out=np.zeros_like(first), where=m[:, None] > 0)
-    own = body == np.arange(nf)
-    frame_f[:, FRAME_BODY_MASS] = np.where(own, m, 0.0)
-    frame_f[:, FRAME_BODY_COM_X] = np.where(own, com[:, 0], 0.0)
-    frame_f[:, FRAME_BODY_COM_Y] = np.where(own, com[:, 1], 0.0)
-    frame_f[:, FRAME_BODY_INERTIA] = np.where(own, second - m * (com ** 2).sum(axis=1), 0.0)
-    # a body without welds keeps its own entries exactly (no round trip through the sums)
-    plain = own & (np.bincount(body[body >= 0], minlength=nf) == 1)
-    for src, dst in ((FRAME_MASS, FRAME_BODY_MASS), (FRAME_COM_X, FRAME_BODY_COM_X),
-                     (FRAME_COM_Y, FRAME_BODY_COM_Y), (FRAME_INERTIA, FRAME_BODY_INERTIA)):
-        frame_f[plain, dst] = f[plain, src]
+    frame_f = f.copy()
+    frame_f[:, BODY_COLUMNS] = f[:, OWN_COLUMNS]  # a body without welds: its own entries, exactly
+    welded = np.flatnonzero(body != np.arange(nf))
+    frame_f[welded[:, None], BODY_COLUMNS] = 0.0
+    for b in np.unique(body[welded][body[welded] >= 0]):
+        frame_f[b, BODY_COLUMNS] = _rigid_union(f, pose, np.flatnonzero(body == b))
     return model._replace(frame_i=frame_i, frame_f=frame_f)
