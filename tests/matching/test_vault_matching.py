@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 import pytest
+from short_trials import short_vault_trial
 from typer.testing import CliRunner
 
 from handspring.cli import app
@@ -102,11 +103,12 @@ def test_recovers_known_parameters_from_noise_free_data(self_generated_trial, tm
 def test_cli_match_evaluate_and_kill_then_resume(tmp_path):
     """A `handspring match vault` subprocess killed (SIGKILL) mid-run and resumed ends with the
     best.toml and journal of an uninterrupted run."""
-    args = ["match", "vault", "--trial", "demo:vault-L1", "--optimizer", "cmaes", "--generations", "12",
+    args = ["match", "vault", "--trial", "demo:vault-L1", "--optimizer", "cmaes", "--generations", "60",
             "--population", "6", "--seed", "3", "--only", "shoulder.stiffness,shoulder.damping", "--no-progress"]
     res = runner.invoke(app, [*args, "--out", str(tmp_path / "straight")])
     assert res.exit_code == 0, res.output
     assert "GENERATED" in res.output
+    total = len((tmp_path / "straight" / "history.csv").read_text().splitlines()) - 1
     killed = tmp_path / "killed"
     proc = subprocess.Popen([sys.executable, "-m", "handspring.cli", *args, "--out", str(killed)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -119,7 +121,7 @@ def test_cli_match_evaluate_and_kill_then_resume(tmp_path):
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     done = len((killed / "history.csv").read_text().splitlines()) - 1
-    assert 3 <= done < 12, "the run was not interrupted mid-way"
+    assert 3 <= done < total, "the run was not interrupted mid-way"  # (a generation takes about 15 ms)
     res = runner.invoke(app, [*args, "--out", str(killed), "--resume"])
     assert res.exit_code == 0, res.output
     assert (killed / "best.toml").read_text() == (tmp_path / "straight" / "best.toml").read_text()
@@ -157,13 +159,7 @@ def test_bad_input_stops_before_work(tmp_path, args, message):
 def test_trial_the_model_cannot_simulate_is_refused_before_work(tmp_path, workers):
     """Kinematics that end 100 ms after the start, before any take-off: refused up front, also
     when a worker process checks the start parameters (--workers 2)."""
-    trial = load_vault_trial(resolve_trial("demo:vault-L1"))
-    keep = np.asarray(trial.time) <= trial.initial.time + 0.1
-    short = trial.model_copy(update={
-        "time": np.asarray(trial.time)[keep],
-        "joint_angles": {k: np.asarray(v)[keep] for k, v in trial.joint_angles.items()},
-        "measured_histories": {k: np.asarray(v)[keep] for k, v in trial.measured_histories.items()}})
-    path = save_vault_trial(short, tmp_path / "short.toml")
+    path = short_vault_trial(tmp_path / "short.toml")
     res = runner.invoke(app, ["match", "vault", "--trial", str(path), "--generations", "2", "--population", "4",
                               "--no-progress", "--workers", workers, "--out", str(tmp_path / "o")])
     assert res.exit_code == 2, res.output

@@ -225,18 +225,29 @@ def _workspace(model: Model, n: int, n_mode: int, n_out: int, max_switches: int)
                           lambda: _Workspace(model, n, n_mode, n_out, max_switches), _Workspace.reset)
 
 
+def run_arguments(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOptions | None = None,
+                  t_out=None, private: bool = False):
+    """(options, workspace, arguments of :func:`integrate_hybrid`) for one run: validated
+    inputs and this thread's zeroed buffers, or with ``private`` new buffers of the caller's
+    own (which it must zero before each run, as :meth:`_Workspace.reset` does)."""
+    options, y0, mode0, t_out = prepare_inputs(model, y0, mode0, t0, t_end, options, t_out)
+    shape = (y0.size, mode0.size, t_out.size, options.max_switches)
+    ws = _Workspace(model, *shape) if private else _workspace(model, *shape)
+    args = (
+        model, ws.data, float(t0), y0, mode0, float(t_end), t_out, options.rtol, options.atol,
+        float(options.h_max), options.max_steps, options.stop_at_takeoff, options.event_tol,
+        ws.y_out, ws.mode_out, *ws.log, ws.counters, *ws.final, METHOD_NAMES[options.method],
+        *ws.scratch,
+    )
+    return options, ws, args
+
+
 def run(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOptions | None = None,
         index=None, t_out=None) -> Trajectory:
     """Integrate the hybrid system from t0 until take-off or t_end (s)."""
-    options, y0, mode0, t_out = prepare_inputs(model, y0, mode0, t0, t_end, options, t_out)
-    ws = _workspace(model, y0.size, mode0.size, t_out.size, options.max_switches)
+    options, ws, args = run_arguments(model, y0, mode0, t0, t_end, options, t_out)
     data, (log_t, log_i, log_v), counters, (final_y, final_mode) = ws.data, ws.log, ws.counters, ws.final
-    args = (
-        model, data, float(t0), y0, mode0, float(t_end), t_out, options.rtol, options.atol,
-        float(options.h_max), options.max_steps, options.stop_at_takeoff, options.event_tol,
-        ws.y_out, ws.mode_out, log_t, log_i, log_v, counters, final_y, final_mode, METHOD_NAMES[options.method],
-        *ws.scratch,
-    )
+    y0, mode0, t_out = args[3], args[4], args[6]
     _ensure_compiled(args)
     start = time.perf_counter()
     status, end, t_final = integrate_hybrid(*args)

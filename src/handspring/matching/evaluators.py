@@ -33,7 +33,11 @@ def _chunks(n: int, parts: int) -> list[slice]:
 
 
 def score_rows(objective, rows) -> np.ndarray:
-    """Scores of the rows of a 2-D array (one task's work)."""
+    """Scores of the rows of a 2-D array (one task's work): in one call where the objective
+    scores a batch (``objective.batch``, the same numbers), else row by row."""
+    batch = getattr(objective, "batch", None)
+    if batch is not None:
+        return np.asarray(batch(np.atleast_2d(rows)), float)
     return np.array([objective(x) for x in np.atleast_2d(rows)], float)
 
 

@@ -14,6 +14,11 @@ parameter vector only rescales the model-table entries its parameters own.
 Which entries those are is found by building the model with each parameter
 perturbed and checking that exactly those entries change, in proportion
 (``VaultProblem``); tests check the patched model equals a rebuilt one.
+The optimisers score whole batches (:meth:`VaultObjective.batch`): each
+trial's sets run in one compiled call (:mod:`handspring.models.vault_batch`)
+that writes the entries into a private copy of the tables, so the Python
+around each simulation is a few score functions; the scores are those of
+the one-at-a-time path to the bit (tested).
 """
 
 from __future__ import annotations
@@ -27,8 +32,9 @@ from handspring.errors import InputError, SimulationError
 from handspring.integrate.simulate import SimulationOptions
 from handspring.matching.space import ParameterSpace
 from handspring.models.vault import setup_vault, simulate_vault
+from handspring.models.vault_batch import PATCHABLE_TABLES, VaultBatch
 from handspring.models.vault_parameters import VaultParameters, default_parameters
-from handspring.models.vault_score import vault_components
+from handspring.models.vault_score import outcome_components, vault_components
 
 FAILED_SCORE = 1000.0  # % — any failed simulation scores far above every real one
 COMMON = {
@@ -56,7 +62,6 @@ default bounds: the mean score at rtol 1e-4 differs from one at rtol 1e-8 by at 
 the same best set; a two-state contact takes 438 steps instead of 607 (the step is mostly held
 by the knuckle's stability limit, docs/performance.md). At rtol 1e-3 a pseudo-Coulomb score
 moved by 6.8 points, so the objective stays at 1e-4."""
-MODEL_TABLES = ("contact_f", "spring_f", "friction_f", "point_spring_f", "actuator_f", "frame_f")
 
 
 def get_value(params: VaultParameters, name: str) -> float:
@@ -106,6 +111,8 @@ class VaultProblem:
     base: VaultParameters
     entries: dict = field(default_factory=dict)  # name -> [(table, flat index, base entry)]
     base_values: dict = field(default_factory=dict)  # name -> its value in ``base``
+    _batch: VaultBatch | None = None  # built on first use, per process
+    _batch_options: SimulationOptions | None = None
 
     @classmethod
     def build(cls, trial, base: VaultParameters, names) -> VaultProblem:
@@ -130,7 +137,7 @@ class VaultProblem:
             raise RuntimeError(f"parameter {name} changes the prescribed motion or a fused subtree's tables; "
                                "it cannot be patched")
         owned = []
-        for table in MODEL_TABLES:
+        for table in PATCHABLE_TABLES:
             a, b = getattr(self.setup.model, table).ravel(), getattr(other.model, table).ravel()
             for k in np.flatnonzero(a != b):
                 if a[k] == 0 or not math.isclose(b[k] / a[k], v1 / v0, rel_tol=1e-12):
@@ -152,6 +159,17 @@ class VaultProblem:
                     tables[table] = getattr(self.setup.model, table).copy()
                 tables[table].ravel()[k] = v if entry == v0 else entry * (v / v0)  # exact where stored as is
         return replace(self.setup, model=self.setup.model._replace(**tables), params=with_values(self.base, values))
+
+    def batch_outcomes(self, value_sets: list[dict], options: SimulationOptions) -> list:
+        """:class:`~handspring.models.vault_score.ContactOutcome` (or None where the simulation
+        failed) of each dict of dotted-name values, already repaired (:func:`repaired`), in one
+        compiled batch (:mod:`handspring.models.vault_batch`)."""
+        if self._batch is None or self._batch_options != options:
+            self._batch = VaultBatch(self.setup, self.trial, self.entries, self.base_values, options)
+            self._batch_options = options
+        names = self._batch.names
+        values = np.array([[v.get(n, self.base_values[n]) for n in names] for v in value_sets], float)
+        return self._batch.outcomes(values)
 
 
 @dataclass
@@ -201,9 +219,28 @@ class VaultObjective:
     def __call__(self, x) -> float:
         return float(np.mean([c["overall"] for c in self.components(x)]))
 
+    def batch(self, X) -> np.ndarray:
+        """The scores of the rows of X, the same as ``[self(x) for x in X]`` to the bit, with every
+        trial's simulations in one compiled batch (13–15 % less time per simulation,
+        docs/performance.md)."""
+        value_sets = [repaired(self.base, self.space.as_dict(x)) for x in np.atleast_2d(X)]
+        per_trial = []
+        for problem in self.problems():
+            scores = []
+            for outcome in problem.batch_outcomes(value_sets, self.options):
+                try:
+                    scores.append(FAILED_SCORE if outcome is None else
+                                  outcome_components(outcome, problem.trial)["overall"])
+                except InputError:
+                    scores.append(FAILED_SCORE)
+            per_trial.append(scores)
+        return np.array([float(np.mean(row)) for row in zip(*per_trial)])
+
     def warm_up(self) -> None:
-        """Build the compiled models and load the kernels (one evaluation of the start vector)."""
+        """Build the compiled models and load the kernels (the start vector evaluated one at a
+        time, as reports and the start check do, and as a batch, as the optimisers do)."""
         self(self.space.start)
+        self.batch(self.space.start[None, :])
 
     def parameters(self, x) -> VaultParameters:
         return with_values(self.base, self.space.as_dict(x))
