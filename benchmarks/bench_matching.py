@@ -7,8 +7,7 @@
   wall time, simulations per second, and the 2-worker / 1-worker and
   Dask / local ratios. Worker start-up is included (it is part of a run).
 * The steady-state throughput of one population batch (workers started and
-  warm; the in-process, local and Dask evaluators timed side by side, round
-  by round, median of 8): by default 50 uniform random sets within the bounds; with
+  warm): by default 50 uniform random sets within the bounds; with
   ``--journal DIR/journal.npz`` the last population a match evaluated
   (evolved sets run longer contacts, so this is what a whole run sees).
 * Landing Nelder–Mead, Model 3, demo:landing-FR, up to ``--landing-iterations``
@@ -27,7 +26,6 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from types import SimpleNamespace
 
 try:  # run from a checkout without installing
     import handspring  # noqa: F401
@@ -35,7 +33,7 @@ except ImportError:  # pragma: no cover
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_vault import machine_info, time_interleaved  # noqa: E402
+from bench_vault import machine_info  # noqa: E402
 
 from handspring.matching.evaluators import DaskEvaluator, LocalEvaluator, SerialEvaluator  # noqa: E402
 from handspring.matching.landing_objective import LandingObjective, landing_space  # noqa: E402
@@ -75,14 +73,10 @@ def vault_run(evaluator_name: str, generations: int, population: int) -> dict:
             "simulations_per_s": sims / wall, "best": r.score}
 
 
-def batch_throughput(population: int, repeats: int = 8, journal: Path | None = None) -> dict:
+def batch_throughput(population: int, repeats: int = 4, journal: Path | None = None) -> dict:
     """Steady-state simulations per second of one population batch (workers started and warm):
-    uniform random sets, or the last ``population`` rows of a match's ``journal.npz``. The three
-    evaluators are timed side by side (``bench_vault.time_interleaved``: every round scores the
-    batch once on each), so that a slow phase of the shared machine slows them all alike;
-    the rate is the batch's simulations over its median time."""
+    uniform random sets, or the last ``population`` rows of a match's ``journal.npz``."""
     import numpy as np
-    from distributed import Client, LocalCluster
 
     space = vault_space("two-state")
     objective = VaultObjective(TRIALS, "two-state", space)
@@ -93,33 +87,30 @@ def batch_throughput(population: int, repeats: int = 8, journal: Path | None = N
             X = saved["x"][-population:]
         if X.shape[1] != space.size:
             raise SystemExit(f"{journal}: {X.shape[1]} parameters per row, the two-state space has {space.size}")
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
-    client = Client(cluster)
-    evaluators = {"serial": SerialEvaluator(objective), "local-2": LocalEvaluator(objective, 2),
-                  "dask": DaskEvaluator(objective, client=client)}
-    try:
-        for evaluator in evaluators.values():
-            evaluator(X)  # start workers, build models
-        timed = time_interleaved([_timed(e, X) for e in evaluators.values()], repeats)
-    finally:
-        for evaluator in evaluators.values():
+    rates = {}
+    for name in ("serial", "local-2", "dask"):
+        if name == "dask":
+            from distributed import Client, LocalCluster
+
+            cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = Client(cluster)
+            evaluator = DaskEvaluator(objective, client=client)
+        else:
+            evaluator = LocalEvaluator(objective, 2) if name == "local-2" else SerialEvaluator(objective)
+        try:
+            evaluator(X)  # warm-up: start workers, build models
+            start = time.perf_counter()
+            for _ in range(repeats):
+                evaluator(X)
+            rates[name] = repeats * population * len(TRIALS) / (time.perf_counter() - start)
+        finally:
             evaluator.close()
-        client.close()
-        cluster.close()
-    sims = population * len(TRIALS)
-    rates = {name: sims / float(np.median(t)) for name, (t, _, _) in zip(evaluators, timed)}
+            if name == "dask":
+                client.close()
+                cluster.close()
     return {"batch": "random" if journal is None else str(journal), "simulations_per_s": rates,
-            "rounds": repeats, "ratio_2_workers": rates["local-2"] / rates["serial"],
+            "ratio_2_workers": rates["local-2"] / rates["serial"],
             "ratio_dask_local": rates["dask"] / rates["local-2"]}
-
-
-def _timed(evaluator, X):
-    """evaluator(X) as a call ``time_interleaved`` can time (it reads the result's wall time)."""
-    def call():
-        start = time.perf_counter()
-        evaluator(X)
-        return SimpleNamespace(wall_time_s=time.perf_counter() - start)
-    return call
 
 
 def landing_run(iterations: int) -> dict:

@@ -79,7 +79,9 @@ def test_fused_run_equals_the_full_trees(vault):
     trial, setup = vault
     a, b = _run(setup.model, setup, trial), _run(plain_model(setup.model), setup, trial)
     assert (a.n_steps, [s["kind"] for s in a.switches]) == (b.n_steps, [s["kind"] for s in b.switches])
-    np.testing.assert_allclose([s["time"] for s in a.switches], [s["time"] for s in b.switches], rtol=0, atol=1e-12)
+    # each event is located to event_tol = 1e-12 s, so two runs whose right-hand sides differ by
+    # rounding place a switch within a few of those of each other (measured: up to 1.1e-12 s)
+    np.testing.assert_allclose([s["time"] for s in a.switches], [s["time"] for s in b.switches], rtol=0, atol=5e-12)
     np.testing.assert_allclose(a.y_final, b.y_final, rtol=1e-10, atol=1e-12)
     hist = evaluate(setup.model, a.t, a.y, a.mode, setup.gymnast_frames)
     assert np.all(np.isfinite(hist.frame_xy[:, setup.index.frames["shanks"]]))  # the output pass has every frame

@@ -64,6 +64,8 @@ from handspring.engine.model import (
     FRAME_BODY_COM_Y,
     FRAME_BODY_INERTIA,
     FRAME_BODY_MASS,
+    FRAME_FREE_INDEX,
+    FRAME_GROUP,
     FRAME_PARENT,
     FRICTION_LOCK_COORD,
     FRICTION_STATE_STICK,
@@ -163,6 +165,84 @@ def _add_to_parent(ab, k, p):
 
 
 @kernel(inline=True)
+def _group_active(model, data, k):
+    """First frame of the planar-joint group frame k is in, if none of its coordinates is
+    locked (:mod:`handspring.engine.joint_groups`), else -1."""
+    g = model.frame_i[k, FRAME_GROUP]
+    if g < 0 or data.lock[g] >= 0 or data.lock[g + 1] >= 0 or data.lock[g + 2] >= 0:
+        return -1
+    return g
+
+
+@kernel(inline=True)
+def _group_wrench(model, data, tau, g):
+    """w = S⁻ᵀ τ of group g (the wrench its joint forces put on the parent): s_aᵀw = τ_a,
+    s_bᵀw = τ_b with the prismatic twists (0, u), then s_cᵀw = τ_c gives the moment."""
+    fr = data.frame
+    ta = tau[model.frame_i[g, FRAME_FREE_INDEX]]
+    tb = tau[model.frame_i[g + 1, FRAME_FREE_INDEX]]
+    tc = tau[model.frame_i[g + 2, FRAME_FREE_INDEX]]
+    ux, uy = fr[g, FR_TWIST_VX], fr[g, FR_TWIST_VY]
+    vx, vy = fr[g + 1, FR_TWIST_VX], fr[g + 1, FR_TWIST_VY]
+    det = ux * vy - uy * vx
+    wx = (ta * vy - uy * tb) / det
+    wy = (ux * tb - ta * vx) / det
+    c = g + 2
+    wz = (tc - fr[c, FR_TWIST_VX] * wx - fr[c, FR_TWIST_VY] * wy) / fr[c, FR_TWIST_W]
+    return wz, wx, wy
+
+
+@kernel(inline=True)
+def _group_accelerations(model, data, tau, g, aw, ax, ay, qdd):
+    """Pass out through group g whose parent moves with (aw, ax, ay): the subtree's spatial
+    acceleration I⁻¹ (w − p) (I, p: frame c's articulated inertia and bias), the coordinates'
+    q̈ from S q̈ = a_c − a_parent, and the three frames' accelerations in ``data.aba``."""
+    ab = data.aba
+    fr = data.frame
+    c = g + 2
+    wz, wx, wy = _group_wrench(model, data, tau, g)
+    rz = wz - ab[c, AB_PZ]
+    rx = wx - ab[c, AB_PX]
+    ry = wy - ab[c, AB_PY]
+    i00, i01, i02 = ab[c, AB_I00], ab[c, AB_I01], ab[c, AB_I02]
+    i11, i12, i22 = ab[c, AB_I11], ab[c, AB_I12], ab[c, AB_I22]
+    c00 = i11 * i22 - i12 * i12  # cofactors of the symmetric inertia
+    c01 = i02 * i12 - i01 * i22
+    c02 = i01 * i12 - i02 * i11
+    c11 = i00 * i22 - i02 * i02
+    c12 = i01 * i02 - i00 * i12
+    c22 = i00 * i11 - i01 * i01
+    inv_det = 1.0 / (i00 * c00 + i01 * c01 + i02 * c02)
+    dz = (c00 * rz + c01 * rx + c02 * ry) * inv_det - aw
+    dx = (c01 * rz + c11 * rx + c12 * ry) * inv_det - ax
+    dy = (c02 * rz + c12 * rx + c22 * ry) * inv_det - ay
+    qc = dz / fr[c, FR_TWIST_W]
+    ex = dx - fr[c, FR_TWIST_VX] * qc
+    ey = dy - fr[c, FR_TWIST_VY] * qc
+    ux, uy = fr[g, FR_TWIST_VX], fr[g, FR_TWIST_VY]
+    vx, vy = fr[g + 1, FR_TWIST_VX], fr[g + 1, FR_TWIST_VY]
+    det = ux * vy - uy * vx
+    qa = (ex * vy - vx * ey) / det
+    qb = (ux * ey - uy * ex) / det
+    qdd[model.frame_i[g, FRAME_FREE_INDEX]] = qa
+    qdd[model.frame_i[g + 1, FRAME_FREE_INDEX]] = qb
+    qdd[model.frame_i[c, FRAME_FREE_INDEX]] = qc
+    ax += ux * qa
+    ay += uy * qa
+    ab[g, AB_AW] = aw
+    ab[g, AB_AX] = ax
+    ab[g, AB_AY] = ay
+    ax += vx * qb
+    ay += vy * qb
+    ab[g + 1, AB_AW] = aw
+    ab[g + 1, AB_AX] = ax
+    ab[g + 1, AB_AY] = ay
+    ab[c, AB_AW] = aw + fr[c, FR_TWIST_W] * qc
+    ab[c, AB_AX] = ax + fr[c, FR_TWIST_VX] * qc
+    ab[c, AB_AY] = ay + fr[c, FR_TWIST_VY] * qc
+
+
+@kernel(inline=True)
 def mark_locked(model, data, mode):
     """``data.lock[k]``: the friction element of ``mode`` whose stiction locks
     frame k's coordinate, or -1 (one pass over the elements, not one per frame)."""
@@ -203,6 +283,16 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
             if with_bias and b >= 0:
                 _add_point_forces(data, k, b)
             continue
+        g = _group_active(model, data, k)
+        if g >= 0:  # a planar joint solved whole: its parent feels only the joint forces' wrench
+            p = model.frame_i[g, FRAME_PARENT]
+            if k == g and p >= 0 and model.frame_i[p, FRAME_BODY] >= 0:
+                wz, wx, wy = _group_wrench(model, data, tau, g)
+                pb = model.frame_i[p, FRAME_BODY]
+                ab[pb, AB_PZ] += wz
+                ab[pb, AB_PX] += wx
+                ab[pb, AB_PY] += wy
+            continue
         col = data.colmap[k]
         if col >= 0 and data.lock[k] < 0:
             w, vx, vy = unit_twist(data, k)
@@ -221,6 +311,11 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
         aw = ab[pb, AB_AW] if pb >= 0 else 0.0
         ax = ab[pb, AB_AX] if pb >= 0 else 0.0
         ay = ab[pb, AB_AY] if pb >= 0 else 0.0
+        g = _group_active(model, data, k)
+        if g >= 0:
+            if k == g:
+                _group_accelerations(model, data, tau, g, aw, ax, ay, qdd)
+            continue
         col = data.colmap[k]
         if col >= 0:
             w, vx, vy = unit_twist(data, k)

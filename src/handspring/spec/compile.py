@@ -14,6 +14,7 @@ import numpy as np
 
 from handspring.engine import model as m
 from handspring.engine.fused import fuse_prescribed_subtrees, fused_frames
+from handspring.engine.joint_groups import mark_planar_groups
 from handspring.engine.welds import merge_welded_frames
 from handspring.errors import InputError
 from handspring.spec.elements import (
@@ -237,7 +238,8 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
          for f, b, v in zip(frames, bodies, driver_value)],
         float,
     ).reshape(n, 14)
-    frame_i = np.stack([parent, np.array([f.kind for f in frames], np.int64), free_index, np.arange(n)], axis=1)
+    frame_i = np.stack([parent, np.array([f.kind for f in frames], np.int64), free_index, np.arange(n),
+                        np.full(n, -1, np.int64)], axis=1)
     chains = []
     for k in range(n):
         chain = [k]
@@ -257,6 +259,7 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
     if fuse:
         model = fuse_prescribed_subtrees(model)
     model = merge_welded_frames(model, skip=fused_frames(model))
+    model = mark_planar_groups(model, fused_frames(model))
     index = ModelIndex(
         coordinates=tuple(names),
         frames={k: v for k, v in frame_of.items() if not k.startswith("@")},
