@@ -21,7 +21,9 @@ add s·q̈ along the tree. A column with a known acceleration (prescribed, or
 locked by sticking friction, q̈ = 0) is rigid in the inward pass; for a
 locked column the pass out also gives the generalised force that holds it.
 A frame welded to its parent (a constant coordinate) is part of its parent's
-body (:mod:`handspring.engine.welds`): the passes skip it.
+body (:mod:`handspring.engine.welds`): the passes skip it. A planar joint's
+three frames are solved as one three-coordinate joint unless stiction locks
+one of them (:mod:`handspring.engine.joint_groups`).
 """
 
 from __future__ import annotations
