@@ -59,9 +59,8 @@ SPRING_COORDINATE = 0  # generalised spring-damper on one coordinate
 
 # column indices of the packed per-object tables (one row per object)
 # frame_i
+# (FRAME_GROUP: the first frame of the planar-joint group the frame is in, or -1; engine.joint_groups)
 FRAME_PARENT, FRAME_JOINT, FRAME_FREE_INDEX, FRAME_BODY, FRAME_GROUP = 0, 1, 2, 3, 4
-FRAME_I_COLUMNS = 5  # FRAME_GROUP: the first frame of the planar-joint group the frame is in, or -1
-#                      (engine.joint_groups)
 # frame_f
 (FRAME_OFFSET_X, FRAME_OFFSET_Y, FRAME_ANGLE0, FRAME_AXIS_X, FRAME_AXIS_Y, FRAME_MASS,
  FRAME_COM_X, FRAME_COM_Y, FRAME_INERTIA, FRAME_DRIVER_VALUE, FRAME_BODY_MASS, FRAME_BODY_COM_X,
