@@ -195,17 +195,17 @@ def _group_wrench(model, data, tau, g):
 
 
 @kernel(inline=True)
-def _group_accelerations(model, data, tau, g, aw, ax, ay, qdd):
+def _group_accelerations(model, data, g, aw, ax, ay, qdd):
     """Pass out through group g whose parent moves with (aw, ax, ay): the subtree's spatial
-    acceleration I⁻¹ (w − p) (I, p: frame c's articulated inertia and bias), the coordinates'
-    q̈ from S q̈ = a_c − a_parent, and the three frames' accelerations in ``data.aba``."""
+    acceleration I⁻¹ (w − p) (I, p: frame c's articulated inertia and bias; w = S⁻ᵀτ, which the
+    pass in left in frame g's bias columns), the coordinates' q̈ from S q̈ = a_c − a_parent,
+    and the three frames' accelerations in ``data.aba``."""
     ab = data.aba
     fr = data.frame
     c = g + 2
-    wz, wx, wy = _group_wrench(model, data, tau, g)
-    rz = wz - ab[c, AB_PZ]
-    rx = wx - ab[c, AB_PX]
-    ry = wy - ab[c, AB_PY]
+    rz = ab[g, AB_PZ] - ab[c, AB_PZ]  # w (stored by the pass in) - p
+    rx = ab[g, AB_PX] - ab[c, AB_PX]
+    ry = ab[g, AB_PY] - ab[c, AB_PY]
     i00, i01, i02 = ab[c, AB_I00], ab[c, AB_I01], ab[c, AB_I02]
     i11, i12, i22 = ab[c, AB_I11], ab[c, AB_I12], ab[c, AB_I22]
     c00 = i11 * i22 - i12 * i12  # cofactors of the symmetric inertia
@@ -287,13 +287,17 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
             continue
         g = _group_active(model, data, k)
         if g >= 0:  # a planar joint solved whole: its parent feels only the joint forces' wrench
-            p = model.frame_i[g, FRAME_PARENT]
-            if k == g and p >= 0 and model.frame_i[p, FRAME_BODY] >= 0:
+            if k == g:
                 wz, wx, wy = _group_wrench(model, data, tau, g)
-                pb = model.frame_i[p, FRAME_BODY]
-                ab[pb, AB_PZ] += wz
-                ab[pb, AB_PX] += wx
-                ab[pb, AB_PY] += wy
+                ab[g, AB_PZ] = wz  # kept for the pass out (the massless frame's own bias is unused)
+                ab[g, AB_PX] = wx
+                ab[g, AB_PY] = wy
+                p = model.frame_i[g, FRAME_PARENT]
+                pb = model.frame_i[p, FRAME_BODY] if p >= 0 else -1
+                if pb >= 0:
+                    ab[pb, AB_PZ] += wz
+                    ab[pb, AB_PX] += wx
+                    ab[pb, AB_PY] += wy
             continue
         col = data.colmap[k]
         if col >= 0 and data.lock[k] < 0:
@@ -316,7 +320,7 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
         g = _group_active(model, data, k)
         if g >= 0:
             if k == g:
-                _group_accelerations(model, data, tau, g, aw, ax, ay, qdd)
+                _group_accelerations(model, data, g, aw, ax, ay, qdd)
             continue
         col = data.colmap[k]
         if col >= 0:

@@ -94,8 +94,7 @@ def simulate_batch(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max, 
                        v if base == entry_v0[e] else base * (v / entry_v0[e]))
         _zero((y_out, mode_out, log_t, log_i, log_v, counters, final_y, final_mode, stages, vectors, work, mats,
                piv, modes, events))
-        _zero((data.gen, data.colmap, data.lock, data.crba, data.aba, data.frame, data.mats, data.contact,
-               data.friction, data.aux, data.actuator, data.status))
+        _zero(data)  # every field, as engine.data.reset_data
         for k in range(data.frame.shape[0]):
             data.frame[k, FR_COS] = 1.0
         status, end, t_final = integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max,
