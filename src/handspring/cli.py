@@ -99,7 +99,8 @@ def simulate_vault_cmd(
     force: bool = typer.Option(False, help="overwrite existing output files"),
     method: str = typer.Option("dp5", help="integrator: dp5 (explicit) | rosw (Rosenbrock-W, stiff)"),
     rtol: float = typer.Option(1e-6, help="relative tolerance of the integrator"),
-    atol: float = typer.Option(1e-8, help="absolute tolerance (m, rad, m/s, rad/s)"),
+    atol: float = typer.Option(1e-8, help="absolute tolerance of the coordinates (m, rad); the velocities' is "
+                                           "atol / 0.01 s (SimulationOptions.tolerance_time_scale)"),
 ):
     """Simulate one vault table contact, from just before touchdown to take-off."""
     try:
@@ -173,7 +174,8 @@ def simulate_landing_cmd(
     force: bool = typer.Option(False, help="overwrite existing output files"),
     method: str = typer.Option("dp5", help="integrator: dp5 (explicit) | rosw (Rosenbrock-W, stiff)"),
     rtol: float = typer.Option(None, help="relative tolerance (default: the landing default)"),
-    atol: float = typer.Option(None, help="absolute tolerance (m, rad, m/s, rad/s)"),
+    atol: float = typer.Option(None, help="absolute tolerance of the coordinates (m, rad; default: the landing "
+                                           "default); the velocities' is atol / 0.01 s"),
 ):
     """Simulate the first 100 ms of a landing on the multi-layer mat."""
     try:

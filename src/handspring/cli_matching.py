@@ -26,8 +26,7 @@ def _origin_note(origins) -> str:
 
 
 def vault_objective(trials, friction, params_file, bounds, only, rtol=None):
-    from handspring.integrate.simulate import SimulationOptions
-    from handspring.matching.vault_objective import MATCH_RTOL, VaultObjective, vault_space
+    from handspring.matching.vault_objective import MATCH_RTOL, VaultObjective, match_options, vault_space
     from handspring.models.vault_parameters import default_parameters, load_parameters
     from handspring.trials.vault_trial import load_vault_trial, resolve_trial
 
@@ -46,7 +45,7 @@ def vault_objective(trials, friction, params_file, bounds, only, rtol=None):
     rtol = MATCH_RTOL if rtol is None else rtol
     if not 0.0 < rtol <= 1e-2:
         raise InputError("<command line>", "--rtol", f"must lie in (0, 1e-2], got {rtol}")
-    options = SimulationOptions(rtol=rtol, atol=rtol / 100)
+    options = match_options(rtol)
     return VaultObjective(tuple(trials), friction, space, base, options), [t.origin for t in loaded]
 
 

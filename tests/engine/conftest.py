@@ -37,7 +37,7 @@ CONTACT_K = 1e7  # N/m, stiff ground
 CONTACT_D = 1e3  # N·s/m², R_n = -K d - D v |d|: little bounce (unused at equilibrium)
 
 # Tight integrator settings: the analytic checks below go far beyond 1e-6.
-TIGHT = simulate.SimulationOptions(rtol=1e-10, atol=1e-12, stop_at_takeoff=False)
+TIGHT = simulate.SimulationOptions(rtol=1e-10, atol=1e-12, tolerance_time_scale=1.0, stop_at_takeoff=False)
 
 
 @dataclass
@@ -108,5 +108,6 @@ def block_factory():
 
 @pytest.fixture(scope="session")
 def tight():
-    """Integrator options for analytic comparisons (rtol 1e-10, atol 1e-12, no take-off stop)."""
+    """Integrator options for analytic comparisons (rtol 1e-10, atol 1e-12 on every component, no
+    take-off stop)."""
     return TIGHT

@@ -82,7 +82,10 @@ def test_fused_run_equals_the_full_trees(vault):
     # each event is located to event_tol = 1e-12 s, so two runs whose right-hand sides differ by
     # rounding place a switch within a few of those of each other (measured: up to 1.1e-12 s)
     np.testing.assert_allclose([s["time"] for s in a.switches], [s["time"] for s in b.switches], rtol=0, atol=5e-12)
-    np.testing.assert_allclose(a.y_final, b.y_final, rtol=1e-10, atol=1e-12)
+    # the same steps from right-hand sides equal to 3.5e-12: the final states differ by the rounding
+    # the error control carries along, 1.4e-10 relative in a velocity at the default tolerances (whose
+    # velocity atol is 1e-6; 7.8e-14 when every component had atol 1e-8)
+    np.testing.assert_allclose(a.y_final, b.y_final, rtol=1e-9, atol=1e-12)
     hist = evaluate(setup.model, a.t, a.y, a.mode, setup.gymnast_frames)
     assert np.all(np.isfinite(hist.frame_xy[:, setup.index.frames["shanks"]]))  # the output pass has every frame
 

@@ -35,7 +35,6 @@ from handspring.integrate.scipy_backend import run_scipy
 from handspring.integrate.simulate import SimulationOptions, run
 from handspring.models.vault import setup_vault
 from handspring.models.vault_parameters import default_parameters
-from handspring.spec import Body, CoordinateSpring, ModelSpec, Prismatic, compile_model
 from handspring.trials.vault_trial import load_vault_trial, resolve_trial
 
 TIGHT = SimulationOptions(rtol=1e-10, atol=1e-12)
@@ -159,12 +158,8 @@ def test_a_diverged_trial_stage_rejects_the_step():
 
 
 @pytest.fixture(scope="module")
-def oscillator():
-    spec = ModelSpec(gravity=(0.0, 0.0), source="<mass-spring>")
-    spec.add(Body("mass", mass=MASS, inertia=0.1), Prismatic("x", "world", "mass", axis=(1.0, 0.0)),
-             CoordinateSpring("spring", "x", k1=MASS * OMEGA**2))
-    model, index = compile_model(spec)
-    assert index.free == ("x",)
+def oscillator(mass_spring):
+    model = mass_spring(MASS, OMEGA)
     return model, make_data(model), np.zeros(mode_size(model), np.int64)
 
 
@@ -184,7 +179,7 @@ def fixed_steps(oscillator, n, t_end):
     est = 0.0
     for k in range(n):
         assert dp5_step(model, data, k * h, y, h, mode, K, y_new, ytmp) == 0
-        est = max(est, dp5_error_norm(K, h, y, y_new, 0.0, 1.0, ytmp))  # rtol 0, atol 1: the raw estimate
+        est = max(est, dp5_error_norm(K, h, y, y_new, 0.0, np.ones(2), ytmp))  # rtol 0, atol 1: the raw estimate
         y[:] = y_new
         K[0, :] = K[6]  # FSAL, as the compiled loop does
     return y, est

@@ -59,7 +59,8 @@ def integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max
                      method, stages, vectors, work, mats, piv, modes, events):
     """Integrate from (t0, y0, mode0) to ``t_end`` or a terminal event.
 
-    ``method``: METHOD_DP5 or METHOD_ROSW. Outputs are written into the
+    ``method``: METHOD_DP5 or METHOD_ROSW; ``atol``: one absolute tolerance per state
+    component (:func:`handspring.integrate.simulate.absolute_tolerances`). Outputs are written into the
     preallocated arrays; ``counters`` receives [steps, rejected steps, RHS
     evaluations, root iterations, log entries, outputs written]. Work buffers
     (allocated by :func:`handspring.integrate.simulate.run`): ``stages``

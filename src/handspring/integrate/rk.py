@@ -2,7 +2,8 @@
 
 Mirrors ``scipy.integrate._ivp.rk``: ``K`` holds the stage derivatives (7 rows,
 the last being f(t + h, y_new), reused as the next step's first stage — FSAL);
-the error norm is the RMS of h·Kᵀe / (atol + rtol·max(|y|, |y_new|)).
+the error norm is the RMS of h·Kᵀe / (atol + rtol·max(|y|, |y_new|)), with ``atol``
+one absolute tolerance per state component (:func:`handspring.integrate.simulate.absolute_tolerances`).
 """
 
 from __future__ import annotations
@@ -56,7 +57,8 @@ def dp5_step(model, data, t, y, h, mode, K, y_new, ytmp):
 @kernel
 def dp5_error_norm(K, h, y, y_new, rtol, atol, err):
     """RMS of the embedded error estimate h·Kᵀe relative to the tolerance scale
-    (``err``: scratch of length n for the estimate)."""
+    (``atol``: one absolute tolerance per component; ``err``: scratch of length n for the
+    estimate)."""
     n = y.shape[0]
     e0 = h * DP5_E[0]
     for i in range(n):
@@ -65,7 +67,7 @@ def dp5_error_norm(K, h, y, y_new, rtol, atol, err):
         _axpy(h * DP5_E[j], K[j], err)
     total = 0.0
     for i in range(n):
-        r = err[i] / (atol + rtol * max(abs(y[i]), abs(y_new[i])))
+        r = err[i] / (atol[i] + rtol * max(abs(y[i]), abs(y_new[i])))
         total += r * r
     return np.sqrt(total / n)
 
@@ -87,12 +89,12 @@ def dp5_dense(y_old, K, h, theta, out):
 
 @kernel
 def initial_step(model, data, t, y, f0, mode, direction_h_max, rtol, atol, ytmp, f1):
-    """SciPy's ``select_initial_step`` for a 5th-order method; f0 = f(t, y)."""
+    """SciPy's ``select_initial_step`` for a 5th-order method; f0 = f(t, y); ``atol`` per component."""
     n = y.shape[0]
     d0 = 0.0
     d1 = 0.0
     for i in range(n):
-        scale = atol + abs(y[i]) * rtol
+        scale = atol[i] + abs(y[i]) * rtol
         d0 += (y[i] / scale) ** 2
         d1 += (f0[i] / scale) ** 2
     d0 = np.sqrt(d0 / n)
@@ -106,7 +108,7 @@ def initial_step(model, data, t, y, f0, mode, direction_h_max, rtol, atol, ytmp,
         return h0
     d2 = 0.0
     for i in range(n):
-        scale = atol + abs(y[i]) * rtol
+        scale = atol[i] + abs(y[i]) * rtol
         d2 += ((f1[i] - f0[i]) / scale) ** 2
     d2 = np.sqrt(d2 / n) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:

@@ -178,11 +178,11 @@ def rosw_step(model, data, t, y, h, mode, f0, jac, ft, lu, piv, K, y_new, err, y
 
 @kernel
 def rosw_error_norm(err, y, y_new, rtol, atol):
-    """RMS of the embedded error relative to atol + rtol·max(|y|, |y_new|)."""
+    """RMS of the embedded error relative to atol + rtol·max(|y|, |y_new|) (``atol`` per component)."""
     n = y.shape[0]
     total = 0.0
     for i in range(n):
-        r = err[i] / (atol + rtol * max(abs(y[i]), abs(y_new[i])))
+        r = err[i] / (atol[i] + rtol * max(abs(y[i]), abs(y_new[i])))
         total += r * r
     return np.sqrt(total / n)
 

@@ -52,6 +52,7 @@ from handspring.integrate.simulate import (
     SimulationOptions,
     Trajectory,
     _raise_status,
+    absolute_tolerances,
     check_initial_mode,
     prepare_inputs,
 )
@@ -127,6 +128,7 @@ def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: Simulat
     t_end = float(t_end)
     options, y0, mode0, t_out = prepare_inputs(model, y0, mode0, t0, t_end, options, t_out)
 
+    atol = absolute_tolerances(model, options)  # the compiled run's, component by component
     nev = model.n_contact + 2 * model.n_friction
     data = make_data(model)
     check_initial_mode(model, data, t0, y0, mode0, index)
@@ -221,7 +223,7 @@ def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: Simulat
             t_eval = np.append(t_eval, t_end)  # so that solve_ivp returns the state at t_end
         h_before = len(stats.h)
         sol = solve_ivp(f, (t, t_end), y, method=solver_class, t_eval=t_eval, events=events,
-                        rtol=options.rtol, atol=options.atol, max_step=options.h_max, stats=stats)
+                        rtol=options.rtol, atol=atol, max_step=options.h_max, stats=stats)
         nfev += sol.nfev
         if sol.status < 0:
             t_fail = t + float(np.sum(stats.h[h_before:]))

@@ -38,11 +38,19 @@ from handspring.integrate.steppers import METHOD_NAMES
 
 @dataclass(frozen=True)
 class SimulationOptions:
-    """Integrator settings. Tolerances act on every state component
-    (positions in m or rad, velocities in m/s or rad/s)."""
+    """Integrator settings.
+
+    ``rtol`` acts on every state component. The absolute tolerance is ``atol`` on the
+    coordinates (m or rad) and the actuator states, and ``atol / tolerance_time_scale`` on
+    the velocities (m/s or rad/s): a velocity error that lasts ``tolerance_time_scale``
+    seconds moves its coordinate by the coordinate's ``atol``. ``tolerance_time_scale``
+    = 1 s gives every component the same number, as before session 11 (and as a
+    scalar ``atol`` in SciPy's ``solve_ivp``); see :func:`absolute_tolerances`.
+    """
 
     rtol: float = 1e-6
     atol: float = 1e-8
+    tolerance_time_scale: float = 0.01  # s
     h_max: float = np.inf  # s
     max_steps: int = 200_000
     event_tol: float = 1e-12  # s, event time location
@@ -52,7 +60,7 @@ class SimulationOptions:
     method: str = "dp5"  # "dp5" (explicit Dormand–Prince 5(4)) or "rosw" (Rosenbrock-W, stiff)
 
     def validate(self):
-        for name in ("rtol", "atol", "event_tol", "output_dt"):
+        for name in ("rtol", "atol", "tolerance_time_scale", "event_tol", "output_dt"):
             v = getattr(self, name)
             if not (isinstance(v, numbers.Real) and math.isfinite(v) and v > 0):
                 raise InputError("<options>", name, f"must be a positive number, got {v!r}")
@@ -155,6 +163,20 @@ def _output_times(t0: float, t_end: float, dt: float) -> np.ndarray:
     return t0 + dt * np.arange(int(np.floor((t_end - t0) / dt + 1e-9)) + 1)
 
 
+@functools.lru_cache(maxsize=64)
+def _absolute_tolerances(n_free: int, n_aux: int, atol: float, time_scale: float) -> np.ndarray:
+    atol_velocity = atol / time_scale
+    return np.concatenate([np.full(n_free, atol), np.full(n_free, atol_velocity), np.full(n_aux, atol)])
+
+
+def absolute_tolerances(model: Model, options: SimulationOptions) -> np.ndarray:
+    """Absolute tolerance of each state component, in the state's order [q, q̇, aux]:
+    ``atol`` on the coordinates and the auxiliary states, ``atol / tolerance_time_scale``
+    on the velocities. Shared between runs with the same sizes and options (the kernels
+    only read it; do not write to it)."""
+    return _absolute_tolerances(model.n_free, model.n_aux, float(options.atol), float(options.tolerance_time_scale))
+
+
 def prepare_inputs(model: Model, y0, mode0, t0: float, t_end: float, options, t_out):
     """Validated options, initial state and mode, and the output times (shared
     by every backend)."""
@@ -234,7 +256,7 @@ def run_arguments(model: Model, y0, mode0, t0: float, t_end: float, options: Sim
     shape = (y0.size, mode0.size, t_out.size, options.max_switches)
     ws = _Workspace(model, *shape) if private else _workspace(model, *shape)
     args = (
-        model, ws.data, float(t0), y0, mode0, float(t_end), t_out, options.rtol, options.atol,
+        model, ws.data, float(t0), y0, mode0, float(t_end), t_out, options.rtol, absolute_tolerances(model, options),
         float(options.h_max), options.max_steps, options.stop_at_takeoff, options.event_tol,
         ws.y_out, ws.mode_out, *ws.log, ws.counters, *ws.final, METHOD_NAMES[options.method],
         *ws.scratch,

@@ -52,7 +52,15 @@ VAULT_PARAMETERS = {
 _FIXED_BOUNDS = {"two_state.mu_k": (0.3, 1.2), "two_state.mu_s": (0.3, 1.2), "pseudo_coulomb.mu": (0.3, 1.2),
                  "pseudo_coulomb.b": (500.0, 10000.0), "pseudo_coulomb.v_lim": (0.05, 2.0)}
 MATCH_RTOL = 1e-4
-MATCH_OPTIONS = SimulationOptions(rtol=MATCH_RTOL, atol=MATCH_RTOL / 100)
+MATCH_TIME_SCALE = 1.0  # s: velocities share the coordinates' atol, as when the figures below were measured
+
+
+def match_options(rtol: float = MATCH_RTOL) -> SimulationOptions:
+    """The objective's integrator options at ``rtol`` (atol = rtol / 100 on every component)."""
+    return SimulationOptions(rtol=rtol, atol=rtol / 100, tolerance_time_scale=MATCH_TIME_SCALE)
+
+
+MATCH_OPTIONS = match_options()
 """Integration tolerances of the matching objective (**choice**; ``--rtol`` of ``match vault``).
 
 Looser than a single simulation's default (rtol 1e-6) because the score does not see the

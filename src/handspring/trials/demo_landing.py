@@ -67,7 +67,8 @@ def simulate_truth(params, vault: str):
     acts = truth_activations(params, vault)
     setup = setup_landing(params, vault, 3, acts, friction=TRUTH_FRICTION,
                           wobble_rotation=wobble_rotation_springs(params))
-    options = SimulationOptions(rtol=1e-9, atol=1e-11, stop_at_takeoff=False, output_dt=1.0 / FORCE_RATE)
+    options = SimulationOptions(rtol=1e-9, atol=1e-11, tolerance_time_scale=1.0,  # as the bundled files
+                                stop_at_takeoff=False, output_dt=1.0 / FORCE_RATE)
     return simulate_landing(params, vault, 3, acts, options, setup=setup)
 
 

@@ -39,6 +39,7 @@ import numpy as np
 
 from handspring.engine.data import FR_ANGLE, FR_OMEGA, make_data
 from handspring.engine.kinematics import group_momentum
+from handspring.integrate.simulate import SimulationOptions
 from handspring.models.vault import (
     GYMNAST_BODIES,
     SkinCompliance,
@@ -57,6 +58,7 @@ DURATION = 0.5  # s of kinematics from the initial instant
 LEAD_IN = 0.05  # s of kinematics before it, so spline end effects stay outside the simulation
 SEED = 20101
 POSE_SEED = [SEED, 1]  # the pose columns' own generator: the shared one's draws stay as they were
+TRUTH_OPTIONS = SimulationOptions(tolerance_time_scale=1.0)  # atol 1e-8 on every state, as the bundled files
 
 
 @dataclass(frozen=True)
@@ -124,7 +126,8 @@ def make_demo_trial(name: str, k: DemoKinematics, rng: np.random.Generator,
                                trunk_angular_velocity=0.0)
     trial = VaultTrial(name=name, origin="generated", initial=placeholder, time=t, joint_angles=clean)
     trial = trial.model_copy(update={"initial": initial_from_hand(trial, params, k.hand_velocity)})
-    truth = simulate_vault(trial, params, setup=setup_vault(trial, params, smoothing_deg=None, skin=SkinCompliance()))
+    truth = simulate_vault(trial, params, TRUTH_OPTIONS,
+                           setup=setup_vault(trial, params, smoothing_deg=None, skin=SkinCompliance()))
     noisy = {j: v + rng.normal(0.0, math.radians(NOISE["angle_deg"]), v.size) for j, v in clean.items()}
     pose = _pose_histories(truth, t, NoNoise() if pose_rng is None else pose_rng)
     return VaultTrial(
