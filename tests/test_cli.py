@@ -191,6 +191,19 @@ def test_unknown_friction():
     assert_mentions(res.output, "--friction", "xyz", "two-state", "pseudo-coulomb")
 
 
+def test_tolerance_time_scale_option():
+    """``--tolerance-time-scale``: 1 s (one atol for every state, sessions 1-10) takes more steps
+    than the 10 ms default on demo:vault-L1 (measured 607 against 493); a non-positive value is
+    refused naming the option."""
+    default = json.loads(vault("--json").output)
+    uniform = json.loads(vault("--json", "--tolerance-time-scale", "1").output)
+    assert uniform["n_steps"] > default["n_steps"]
+    assert abs(uniform["contact_time"] - default["contact_time"]) < 1e-7
+    res = vault("--tolerance-time-scale", "0")
+    assert res.exit_code == 2, res.output
+    assert_mentions(res.output, "--tolerance-time-scale", "positive")
+
+
 def test_unknown_demo_lists_available():
     """``--trial demo:nope``: exit code 2, message naming 'nope' and listing
     the bundled demos vault-L1, vault-L2, vault-L3."""

@@ -35,7 +35,7 @@ def _command_line_options(make, **kw):
     try:
         return make(**kw)
     except InputError as exc:
-        raise InputError("<command line>", f"--{exc.field}", exc.problem) from None
+        raise InputError("<command line>", "--" + exc.field.replace("_", "-"), exc.problem) from None
 
 
 def _report(result, printer, json_out: bool, plot: Path | None, save: Path | None) -> None:
@@ -100,7 +100,9 @@ def simulate_vault_cmd(
     method: str = typer.Option("dp5", help="integrator: dp5 (explicit) | rosw (Rosenbrock-W, stiff)"),
     rtol: float = typer.Option(1e-6, help="relative tolerance of the integrator"),
     atol: float = typer.Option(1e-8, help="absolute tolerance of the coordinates (m, rad); the velocities' is "
-                                           "atol / 0.01 s (SimulationOptions.tolerance_time_scale)"),
+                                           "atol / --tolerance-time-scale"),
+    tolerance_time_scale: float = typer.Option(0.01, help="s: the velocities' absolute tolerance is atol / this "
+                                                          "(1 gives every state the same atol)"),
 ):
     """Simulate one vault table contact, from just before touchdown to take-off."""
     try:
@@ -112,7 +114,8 @@ def simulate_vault_cmd(
             options.validate()
             return options
 
-        options = _command_line_options(make, rtol=rtol, atol=atol, method=method)
+        options = _command_line_options(make, rtol=rtol, atol=atol, tolerance_time_scale=tolerance_time_scale,
+                                        method=method)
         refuse_overwrite(force, plot, save)
         t, p = _load_vault_inputs(trial, friction, params)
         result = simulate_vault(t, p, options)
@@ -175,7 +178,9 @@ def simulate_landing_cmd(
     method: str = typer.Option("dp5", help="integrator: dp5 (explicit) | rosw (Rosenbrock-W, stiff)"),
     rtol: float = typer.Option(None, help="relative tolerance (default: the landing default)"),
     atol: float = typer.Option(None, help="absolute tolerance of the coordinates (m, rad; default: the landing "
-                                           "default); the velocities' is atol / 0.01 s"),
+                                           "default); the velocities' is atol / --tolerance-time-scale"),
+    tolerance_time_scale: float = typer.Option(0.01, help="s: the velocities' absolute tolerance is atol / this "
+                                                          "(1 gives every state the same atol)"),
 ):
     """Simulate the first 100 ms of a landing on the multi-layer mat."""
     try:
@@ -193,7 +198,8 @@ def simulate_landing_cmd(
         vault = vault or (measured.vault if measured else "backward")
         if vault not in ("backward", "forward"):
             raise InputError("<command line>", "--vault", f"must be backward or forward, got {vault!r}")
-        options = _command_line_options(landing_options, rtol=rtol, atol=atol, method=method)
+        options = _command_line_options(landing_options, rtol=rtol, atol=atol,
+                                        tolerance_time_scale=tolerance_time_scale, method=method)
         refuse_overwrite(force, plot, save)
         p = load_landing_parameters(params) if params else default_landing_parameters()
         acts = load_activations(activations, p) if activations else None

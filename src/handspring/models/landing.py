@@ -321,9 +321,11 @@ LANDING_RTOL, LANDING_ATOL = 1e-5, 1e-7
 def landing_options(rtol: float | None = None, atol: float | None = None, **kw) -> SimulationOptions:
     """Integrator options for a landing: the whole 100 ms (no take-off stop).
 
-    Default tolerances rtol 1e-5, atol 1e-7: measured against rtol 1e-10 on
+    Default tolerances rtol 1e-5, atol 1e-7 (the velocities atol / 10 ms,
+    ``SimulationOptions.tolerance_time_scale``): measured against rtol 1e-10 on
     the forward vault, peak VGRF within 1e-4 and joint reaction forces within
-    3e-4 of their peaks, joint angles within 5e-4° (docs/performance.md).
+    3e-4 of their peaks, joint angles within 5e-4° (docs/performance.md; with
+    session 11's velocity tolerance every peak of the six landings within 3.2e-5).
     """
     options = SimulationOptions(rtol=LANDING_RTOL if rtol is None else rtol, atol=LANDING_ATOL if atol is None else atol,
                                 stop_at_takeoff=False, **kw)
