@@ -131,7 +131,9 @@ def main(argv=None) -> None:
     params = default_landing_parameters()
     cases = [("forward", 1), ("forward", 3)] if args.quick else [(v, m) for v in ("backward", "forward")
                                                                  for m in (1, 2, 3)]
-    results = {"machine": machine_info(), "options": {"rtol": landing_options().rtol, "atol": landing_options().atol},
+    defaults = landing_options()
+    results = {"machine": machine_info(), "options": {"rtol": defaults.rtol, "atol": defaults.atol,
+                                                      "tolerance_time_scale": defaults.tolerance_time_scale},
                "cases": []}
     print(f"{'vault':9s} {'model':>5s} {'ms':>7s} {'steps':>6s} {'rhs':>6s} {'us/rhs':>7s} {'DOP853 ms':>10s} "
           f"{'x':>6s} {'RK45 ms':>8s} {'x':>6s} {'peak err':>9s}")

@@ -255,7 +255,8 @@ def step_statistics(setup, t0, t_end, options) -> dict:
     contact = t[:-1] >= touchdown
     modes, counts = np.unique(limiting, return_counts=True)
     return {
-        "rtol": options.rtol, "atol": options.atol, "n_steps": int(ref.n_steps), "n_rejected": int(ref.n_rejected),
+        "rtol": options.rtol, "atol": options.atol, "tolerance_time_scale": options.tolerance_time_scale,
+        "n_steps": int(ref.n_steps), "n_rejected": int(ref.n_rejected),
         "n_rhs": int(ref.n_rhs), "n_switches": len(ref.switches),
         "h_min_s": float(h.min()), "h_median_s": float(np.median(h)), "h_max_s": float(h.max()),
         "h_median_contact_s": float(np.median(h[contact])),
@@ -276,7 +277,8 @@ def step_statistics(setup, t0, t_end, options) -> dict:
 
 
 def tolerance_sweep(setup, t0, t_end) -> dict:
-    """Steps / rejected steps / RHS evaluations of the compiled run against rtol (atol = rtol / 100)."""
+    """Steps / rejected steps / RHS evaluations of the compiled run against rtol (atol = rtol / 100 on the
+    coordinates, the default time scale for the velocities)."""
     out = {}
     for rtol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 1e-10):
         traj = run(setup.model, setup.y0, setup.mode0, t0, t_end, SimulationOptions(rtol=rtol, atol=rtol / 100))
@@ -295,7 +297,8 @@ def print_table(rows, rhs_info, machine, options, step_stats=None, label=TRIAL):
         cells.append([r["backend"], f"{r['median_ms']:.3f}", f"{r['min_ms']:.3f}", f"{r['iqr_ms']:.3f}",
                       f"{r['ratio']:.2f}", str(r["n_steps"]), str(r["n_rejected"]), str(r["n_rhs"]),
                       f"{r['us_per_rhs']:.2f}", f"{r['contact_time_s']:.6f}", f"{r['takeoff_vy']:.5f}"])
-    title = (f"{label}, rtol={options.rtol:g}, atol={options.atol:g}; {machine['cpu']} ({machine['nproc']} CPUs), "
+    title = (f"{label}, rtol={options.rtol:g}, atol={options.atol:g} (velocities "
+             f"{options.atol / options.tolerance_time_scale:g}); {machine['cpu']} ({machine['nproc']} CPUs), "
              f"median of {rows[0]['n']}")
     try:
         from rich.console import Console
@@ -385,7 +388,8 @@ def main(argv=None) -> int:
     print_table(rows, rhs_info, machine, options, step_stats, label)
     if args.json:
         doc = {"trial": args.trial, "parameters": {fr: str(f) if f else "defaults" for fr, f in files.items()},
-               "options": {"rtol": options.rtol, "atol": options.atol}, "machine": machine,
+               "options": {"rtol": options.rtol, "atol": options.atol,
+                           "tolerance_time_scale": options.tolerance_time_scale}, "machine": machine,
                "results": rows, "rhs": rhs_info, "step_stats": step_stats}
         args.json.write_text(json.dumps(doc, indent=2))
         print(f"wrote {args.json}")
