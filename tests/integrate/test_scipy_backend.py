@@ -2,14 +2,15 @@
 the order of the compiled Dormand–Prince step.
 
 Backend comparison (demo:vault-L1, two-state friction): the compiled loop
-(DP5, rtol 1e-10, atol 1e-12) and ``run_scipy`` (solve_ivp DOP853, same
-tolerances, same compiled RHS/events/switches) are two independent
+(DP5, rtol 1e-10, atol 1e-12 on the coordinates and 1e-10 on the velocities) and
+``run_scipy`` (solve_ivp DOP853, the same tolerances, same compiled RHS/events/switches) are two independent
 integrations of the same hybrid system, so they must agree on the switch
 sequence, on the switch and take-off times and on the final state to well
 within what the tolerances allow. Observed on the development machine:
-switch times within 3e-11 s, final state within 8e-10 (absolute; the state
-is O(1): m, rad, m/s, rad/s, largest |y| about 6 rad for the hand angle), so
-the bounds below (1e-6 s, 1e-5) leave a margin of >1e4 and still catch any
+switch times within 3.0e-10 s, final state within 1.4e-8 (absolute; the state
+is O(1): m, rad, m/s, rad/s, largest |y| about 6 rad for the hand angle; 3e-11 s
+and 8e-10 with atol 1e-12 on the velocities too, before session 11), so
+the bounds below (1e-6 s, 1e-5) leave a margin of >700 and still catch any
 missed, extra or mis-located switch (a switch a step too late moves the
 take-off state by far more than 1e-5).
 
