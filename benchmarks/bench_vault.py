@@ -6,6 +6,9 @@ before touchdown) to take-off — with
 
 * the compiled hybrid integrator (``simulate.run``), two-state friction;
 * the compiled integrator, pseudo-Coulomb friction;
+* the compiled integrator, two-state, with every state component at ``atol``
+  (``tolerance_time_scale`` = 1 s, the tolerance of sessions 1–10: the
+  baseline of the velocities' own tolerance);
 * the two-state model through the SciPy reference backend
   (``scipy_backend.run_scipy``: same compiled RHS, events and switches,
   ``solve_ivp`` DOP853 and RK45 drive the steps),
@@ -350,8 +353,8 @@ def main(argv=None) -> int:
     setups = {fr: setup_vault(trial, params[fr]) for fr in files}
     two = setups["two-state"]
 
-    def compiled(setup):
-        return lambda: run(setup.model, setup.y0, setup.mode0, t0, t_end, options, index=setup.index)
+    def compiled(setup, opts=options):
+        return lambda: run(setup.model, setup.y0, setup.mode0, t0, t_end, opts, index=setup.index)
 
     def scipy(method):
         return lambda: run_scipy(two.model, two.y0, two.mode0, t0, t_end, options, index=two.index, method=method)
@@ -359,6 +362,8 @@ def main(argv=None) -> int:
     backends = [
         ("compiled DP5, two-state", two, compiled(two)),
         ("compiled DP5, pseudo-Coulomb", setups["pseudo-coulomb"], compiled(setups["pseudo-coulomb"])),
+        # the baseline of session 11's velocity tolerance: every component at atol (sessions 1-10)
+        ("compiled DP5, two-state, one atol", two, compiled(two, replace(options, tolerance_time_scale=1.0))),
         ("SciPy DOP853, two-state", two, scipy("DOP853")),
         ("SciPy RK45, two-state", two, scipy("RK45")),
     ]
