@@ -197,6 +197,9 @@ def test_tolerance_time_scale_option():
     refused naming the option."""
     default = json.loads(vault("--json").output)
     uniform = json.loads(vault("--json", "--tolerance-time-scale", "1").output)
+    assert default["integrator"] == {"method": "dp5", "rtol": 1e-6, "atol": 1e-8, "atol_velocity": pytest.approx(1e-6),
+                                     "tolerance_time_scale": 0.01}
+    assert uniform["integrator"]["atol_velocity"] == 1e-8
     assert uniform["n_steps"] > default["n_steps"]
     assert abs(uniform["contact_time"] - default["contact_time"]) < 1e-7
     res = vault("--tolerance-time-scale", "0")

@@ -28,6 +28,9 @@ def test_json_summary(model):
     assert all(v > 0 for v in s["peak_bending_moment"].values())
     assert s["n_steps"] > 0 and s["n_rhs"] > s["n_steps"] and s["wall_time_s"] > 0
     assert "no recorded data" in s["data_origin"]
+    # the landing defaults (models.landing.landing_options): rtol 1e-5, atol 1e-7, velocities atol / 10 ms
+    assert s["integrator"] == {"method": "dp5", "rtol": 1e-5, "atol": 1e-7, "atol_velocity": pytest.approx(1e-5),
+                               "tolerance_time_scale": 0.01}
 
 
 def test_plot_and_save(tmp_path):

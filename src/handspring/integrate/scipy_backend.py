@@ -264,5 +264,6 @@ def run_scipy(model: Model, y0, mode0, t0: float, t_end: float, options: Simulat
         wall_time_s=wall,
         extra=dict(method=method, n_rhs_events=n_rhs_events[0], n_segments=n_segments,
                    step_sizes=np.asarray(stats.h)),
+        options=options,
     )
 

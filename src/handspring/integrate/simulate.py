@@ -89,6 +89,16 @@ class Trajectory:
     n_rhs: int
     wall_time_s: float
     extra: dict = field(default_factory=dict)
+    options: SimulationOptions | None = None  # the validated options of the run
+
+    def integrator(self) -> dict:
+        """The settings that produced this run, for a result's summary: method, rtol, atol (m, rad),
+        atol_velocity (m/s, rad/s) and tolerance_time_scale (s); empty if unknown."""
+        o = self.options
+        if o is None:
+            return {}
+        return {"method": self.extra.get("method", o.method), "rtol": o.rtol, "atol": o.atol,
+                "atol_velocity": o.atol / o.tolerance_time_scale, "tolerance_time_scale": o.tolerance_time_scale}
 
 
 _STATUS_TEXT = {
@@ -286,7 +296,7 @@ def run(model: Model, y0, mode0, t0: float, t_end: float, options: SimulationOpt
         t=t_out[:n_out].copy(), y=ws.y_out[:n_out].copy(), mode=ws.mode_out[:n_out].copy(), switches=switches,
         t_final=float(t_final), y_final=final_y.copy(), mode_final=final_mode.copy(),
         terminated=end == END_TERMINAL_EVENT, n_steps=int(counters[0]), n_rejected=int(counters[1]),
-        n_rhs=int(counters[2]), wall_time_s=wall,
+        n_rhs=int(counters[2]), wall_time_s=wall, options=options,
     )
 
 

@@ -291,6 +291,7 @@ class LandingResult:
     data_origin: str = "simulated (model only; no recorded data)"
     comparison: dict | None = None  # score against a trial (models.landing_score), when one was given
     model: object = field(default=None, repr=False)  # the compiled model (for the stick figure)
+    integrator: dict = field(default_factory=dict)  # Trajectory.integrator(): method and tolerances
 
     @functools.cached_property
     def stick(self) -> tuple:
@@ -310,7 +311,7 @@ class LandingResult:
             "peak_bending_moment": {b: peak(self.bending_moment[b]) for b in ("thigh", "shank")},
             "jrf_kind": "bone-on-bone (muscle forces included)" if self.model_number == 3 else "net joint reaction",
             "n_steps": self.n_steps, "n_rhs": self.n_rhs, "wall_time_s": self.wall_time_s,
-            "switches": self.switches, "data_origin": self.data_origin,
+            "integrator": self.integrator, "switches": self.switches, "data_origin": self.data_origin,
             **({"comparison": self.comparison} if self.comparison else {}),
         }
 
@@ -390,5 +391,5 @@ def landing_result(setup: LandingSetup, traj, hist: Histories, loads: bool = Tru
         model_number=setup.model_number, vault=setup.vault, t=traj.t, vgrf=vgrf, hgrf=d * hgrf, angles=angles,
         jrf=jrf, bending_moment=bending, joint_torque={j: hist.actuator[:, i, ACTD_TORQUE] for i, j in enumerate(index.actuators)},
         n_steps=traj.n_steps, n_rhs=traj.n_rhs, wall_time_s=traj.wall_time_s, switches=switches, histories=hist,
-        index=index, model=setup.model,
+        index=index, model=setup.model, integrator=traj.integrator(),
     )

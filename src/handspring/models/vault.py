@@ -258,6 +258,7 @@ class VaultResult:
     wall_time_s: float
     histories: Histories
     index: object = field(repr=False)
+    integrator: dict = field(default_factory=dict)  # Trajectory.integrator(): method and tolerances
     model: object = field(default=None, repr=False)  # the compiled model (for the stick figure)
 
     @functools.cached_property
@@ -272,7 +273,7 @@ class VaultResult:
             "trial": self.trial_name, "data_origin": self.trial_origin, "friction": self.friction,
             "takeoff": self.takeoff, "touchdown_time": self.touchdown_time, "contact_time": self.contact_time,
             "phases": self.phases, "switches": self.switches, "n_steps": self.n_steps, "n_rhs": self.n_rhs,
-            "wall_time_s": self.wall_time_s,
+            "wall_time_s": self.wall_time_s, "integrator": self.integrator,
         }
 
 
@@ -317,7 +318,7 @@ def _result(setup, traj, hist, final) -> VaultResult:
         trial_name=setup.trial.name, trial_origin=setup.trial.origin, friction=setup.params.friction,
         touchdown_time=touchdown, takeoff=takeoff, contact_time=traj.t_final - touchdown,
         phases=friction_phases(traj, switches), switches=switches, n_steps=traj.n_steps, n_rhs=traj.n_rhs,
-        wall_time_s=traj.wall_time_s, histories=hist, index=index,
+        wall_time_s=traj.wall_time_s, histories=hist, index=index, integrator=traj.integrator(),
         model=model,
     )
 
