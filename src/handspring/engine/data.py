@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from handspring.engine.jit import kernel, zero_arrays
 from handspring.engine.model import Model
 
 # rows of Data.gen (each of length nf; force rows are over the Jacobian columns)
@@ -94,7 +95,16 @@ def make_data(model: Model) -> Data:
 
 def reset_data(data: Data) -> None:
     """Return ``data`` to the state :func:`make_data` allocates (for buffers reused from run
-    to run: nothing of a previous run, such as the contractile-velocity seeds, may leak)."""
+    to run: nothing of a previous run, such as the contractile-velocity seeds, may leak).
+    :func:`reset_data_compiled` does the same inside a kernel."""
     for array in data:
         array.fill(0)
     data.frame[:, FR_COS] = 1.0
+
+
+@kernel
+def reset_data_compiled(data):
+    """:func:`reset_data` for a kernel (the batch of a match resets between its simulations)."""
+    zero_arrays(data)
+    for k in range(data.frame.shape[0]):
+        data.frame[k, FR_COS] = 1.0

@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 
 import numba
-from numba import njit
+from numba import literal_unroll, njit
 
 from handspring.cachedir import cache_root
 
@@ -59,6 +59,13 @@ def kernel(func=None, *, inline: bool = False):
     if func is None:
         return lambda f: njit(**options)(f)
     return njit(**options)(func)
+
+
+@kernel  # not inlined: literal_unroll cannot unroll an inlined function's tuple argument
+def zero_arrays(arrays):
+    """Zero every array of a tuple (of any shapes and dtypes)."""
+    for a in literal_unroll(arrays):
+        a.fill(0)
 
 
 @kernel(inline=True)

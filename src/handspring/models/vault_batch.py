@@ -19,12 +19,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import literal_unroll
 
-from handspring.engine.data import CT_GAP, CT_S, FR_ANGLE, FR_COS, FR_OMEGA, GEN_Q, make_data
+from handspring.engine.data import CT_GAP, CT_S, FR_ANGLE, FR_OMEGA, GEN_Q, make_data, reset_data_compiled
 from handspring.engine.forward import forward_kinematics
 from handspring.engine.fused import plain_model
-from handspring.engine.jit import kernel
+from handspring.engine.jit import kernel, zero_arrays
 from handspring.engine.kinematics import group_momentum
 from handspring.engine.modes import LOG_CONTACT_ON
 from handspring.integrate.hybrid import END_TERMINAL_EVENT, integrate_hybrid
@@ -58,13 +57,6 @@ def _set_entry(model, table, row, col, value):
         model.frame_f[row, col] = value
 
 
-@kernel  # not inlined: literal_unroll cannot unroll an inlined function's tuple argument
-def _zero(arrays):
-    """Zero every array of a tuple (of any shapes and dtypes)."""
-    for a in literal_unroll(arrays):
-        a.fill(0)
-
-
 @kernel
 def simulate_batch(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max, max_steps, stop_at_takeoff,
                    event_tol, y_out, mode_out, log_t, log_i, log_v, counters, final_y, final_mode, method,
@@ -92,11 +84,9 @@ def simulate_batch(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max, 
             base = entry_base[e]
             _set_entry(model, entry_table[e], entry_row[e], entry_col[e],
                        v if base == entry_v0[e] else base * (v / entry_v0[e]))
-        _zero((y_out, mode_out, log_t, log_i, log_v, counters, final_y, final_mode, stages, vectors, work, mats,
-               piv, modes, events))
-        _zero(data)  # every field, as engine.data.reset_data
-        for k in range(data.frame.shape[0]):
-            data.frame[k, FR_COS] = 1.0
+        zero_arrays((y_out, mode_out, log_t, log_i, log_v, counters, final_y, final_mode, stages, vectors, work,
+                     mats, piv, modes, events))
+        reset_data_compiled(data)
         status, end, t_final = integrate_hybrid(model, data, t0, y0, mode0, t_end, t_out, rtol, atol, h_max,
                                                 max_steps, stop_at_takeoff, event_tol, y_out, mode_out, log_t,
                                                 log_i, log_v, counters, final_y, final_mode, method, stages, vectors,

@@ -19,11 +19,16 @@ ANGULAR = {"table_angle", "hand_angle", "knuckle", "wrist", "shoulder", "trunk_f
 PRESCRIBED = ("wrist", "shoulder", "hip", "knee", "trunk_flexion", "gh_headward")
 
 
+def from_touchdown(s, t, touchdown_time: float) -> np.ndarray:
+    """A tangential position history s at the samples t (m, s) as the displacement from its
+    value at touchdown (linearly interpolated between the samples)."""
+    return s - np.interp(touchdown_time, t, s)
+
+
 def fingertip_tangential(result) -> np.ndarray:
     """Fingertip tangential displacement (m) along the table from its touchdown position."""
     h = result.histories
-    k = result.index.contacts.index("fingertip")
-    return h.s[:, k] - np.interp(result.touchdown_time, h.t, h.s[:, k])
+    return from_touchdown(h.s[:, result.index.contacts.index("fingertip")], h.t, result.touchdown_time)
 
 
 def history_columns(result) -> dict[str, np.ndarray]:

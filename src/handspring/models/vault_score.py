@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from handspring.errors import InputError
+from handspring.models.vault_output import from_touchdown
 from handspring.scoring import (
     angle_difference_deg,
     mean_percent_difference,
@@ -95,7 +96,7 @@ def outcome_components(out: ContactOutcome, trial) -> dict:
         sim = np.interp(t, out.t, sim_q)
         c[key] = rms_difference_percent_of_max(sim, trial.measured_histories[coord], name=key)
     c["S3"] = mean_percent_difference(out.max_depression, m.max_depression, name="S3")
-    fingertip = out.fingertip_s - np.interp(out.touchdown_time, out.t, out.fingertip_s)
+    fingertip = from_touchdown(out.fingertip_s, out.t, out.touchdown_time)
     c["S4"] = percent_difference(float(np.max(np.abs(fingertip))), m.max_fingertip_displacement, name="S4")
     c["S5"] = percent_difference(out.contact_time, m.contact_time, name="S5")
     p, s, overall = vault_score([c[k] for k in COMPONENTS[:4]], [c[k] for k in COMPONENTS[4:]])
