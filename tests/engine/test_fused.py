@@ -7,6 +7,8 @@
   passes through), the fused right-hand side equals the full tree's to 1e-10 relative, and a
   whole run takes the same steps and switches to a take-off state within 1e-10.
 * The output pass runs on the full tree: the histories of a fused run name every frame.
+* The right-hand side's loops visit only the frames outside the fused subtrees
+  (``integrated_count``/``integrated_frame``), every frame of a plain model, in frame order.
 * The tables are computed once per kinematics: a model that differs only in a force element
   (contact stiffness) reuses them; one whose subtree moves differently (another trunk-flexion
   table) gets its own, equal to a fresh tabulation; threads asking while the cache evicts get
@@ -25,7 +27,16 @@ import pytest
 
 from handspring.engine.data import make_data
 from handspring.engine.forward import rhs_outlined
-from handspring.engine.fused import FusedModel, cached_tabulate, fusable_subtrees, plain_model, tabulate
+from handspring.engine.fused import (
+    FusedModel,
+    cached_tabulate,
+    fusable_subtrees,
+    integrated_count,
+    integrated_frame,
+    plain_model,
+    tabulate,
+)
+from handspring.engine.jit import kernel
 from handspring.integrate.simulate import SimulationOptions, evaluate, run
 from handspring.models.landing import setup_landing
 from handspring.models.landing_parameters import default_landing_parameters
@@ -59,6 +70,24 @@ def test_the_vault_upper_body_fuses_and_nothing_else(vault):
     assert not isinstance(plain, FusedModel)
     landing = setup_landing(default_landing_parameters(), "forward", 3).model
     assert not isinstance(landing, FusedModel) and fusable_subtrees(landing) == []
+
+
+@kernel
+def _visited(model, out):
+    for i in range(integrated_count(model)):
+        out[i] = integrated_frame(model, i)
+    return integrated_count(model)
+
+
+def test_the_right_hand_side_visits_the_frames_outside_the_fused_subtrees(vault):
+    _, setup = vault
+    fused, full = setup.model, plain_model(setup.model)
+    outside = np.flatnonzero(fused.frame_fused < 0)
+    assert outside.tolist() == [0, 1, 2, 3, 4, 5, 6]  # table, hand x/y/angle, fingers, arms, shoulder slide
+    for model, expected in ((fused, outside), (full, np.arange(full.n_frame))):
+        out = np.full(model.n_frame, -1, np.int64)
+        n = _visited(model, out)
+        assert out[:n].tolist() == expected.tolist()
 
 
 def test_fused_right_hand_side_equals_the_full_trees(vault):

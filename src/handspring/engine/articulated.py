@@ -57,7 +57,7 @@ from handspring.engine.data import (
     FR_Y,
     FRI_HOLD,
 )
-from handspring.engine.fused import fused_add_bodies, fused_frame
+from handspring.engine.fused import fused_add_bodies, integrated_count, integrated_frame
 from handspring.engine.jit import kernel
 from handspring.engine.kinematics import point_acceleration, point_world
 from handspring.engine.model import (
@@ -268,18 +268,19 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
     q̈ = 0 and their holding force (M q̈ + h - Q_g)_l - τ_l goes to
     ``data.friction[r, FRI_HOLD]``. Writes ``qdd`` (n_free,). Returns 0 or
     STATUS_SINGULAR. Needs frame kinematics over the free columns. A fused subtree
-    (:mod:`handspring.engine.fused`) enters as one body of its attachment frame.
+    (:mod:`handspring.engine.fused`) enters as one body of its attachment frame; the passes
+    visit only the frames outside the fused subtrees.
     """
     ab = data.aba
-    nf = model.n_frame
+    ni = integrated_count(model)
     mark_locked(model, data, mode)
-    for k in range(nf):
-        if not fused_frame(model, k) and model.frame_i[k, FRAME_BODY] == k:
+    for i in range(ni):
+        k = integrated_frame(model, i)
+        if model.frame_i[k, FRAME_BODY] == k:
             _body_inertia(model, data, k, with_bias)
     fused_add_bodies(model, data, with_bias)
-    for k in range(nf - 1, -1, -1):
-        if fused_frame(model, k):
-            continue
+    for i in range(ni - 1, -1, -1):
+        k = integrated_frame(model, i)
         b = model.frame_i[k, FRAME_BODY]
         if b != k:  # welded: its mass is in its body's; only its point forces are left to add
             if with_bias and b >= 0:
@@ -309,8 +310,9 @@ def articulated_solve(model, data, tau, mode, with_bias, qdd):
             pb = model.frame_i[p, FRAME_BODY]
             if pb >= 0:
                 _add_to_parent(ab, k, pb)
-    for k in range(nf):
-        if fused_frame(model, k) or model.frame_i[k, FRAME_BODY] != k:
+    for i in range(ni):
+        k = integrated_frame(model, i)
+        if model.frame_i[k, FRAME_BODY] != k:
             continue
         p = model.frame_i[k, FRAME_PARENT]
         pb = model.frame_i[p, FRAME_BODY] if p >= 0 else -1

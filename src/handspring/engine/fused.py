@@ -112,12 +112,14 @@ _CHECK_VANDER = np.vander(_CHECKS, 6, increasing=True)
 
 
 # A Model with fused subtrees: every Model field (kept in step with Model by construction), then
-# frame_fused ((nf,) int: the subtree holding frame k, or -1) and fused_i ((nz, 5) int: FUSED_*
-# columns). The tables live in pp_breaks and pp_coefs: at the coefficient address a row with the
-# total mass (kg) in column 0, then 9 rows per piece (ascending powers of t - piece start). A type
-# of its own, so numba compiles the fused kernels apart from the plain ones.
+# frame_fused ((nf,) int: the subtree holding frame k, or -1), fused_i ((nz, 5) int: FUSED_*
+# columns) and integrated_frames ((ni,) int: the frames outside every fused subtree, ascending;
+# the right-hand side's loops visit only these). The tables live in pp_breaks and pp_coefs: at
+# the coefficient address a row with the total mass (kg) in column 0, then 9 rows per piece
+# (ascending powers of t - piece start). A type of its own, so numba compiles the fused kernels
+# apart from the plain ones.
 FusedModel = NamedTuple("FusedModel", [*Model.__annotations__.items(), ("frame_fused", np.ndarray),
-                                       ("fused_i", np.ndarray)])
+                                       ("fused_i", np.ndarray), ("integrated_frames", np.ndarray)])
 
 
 def plain_model(model):
@@ -137,7 +139,10 @@ def _is_fused_type(model) -> bool:
 
 
 # The hooks. Plain Python bodies serve NUMBA_DISABLE_JIT; compiled callers get the
-# overloads, which for a plain Model return constants (folded away).
+# overloads, which for a plain Model return constants (folded away). The two loop hooks
+# (integrated_count, integrated_frame) are ordinary overloads, not inline="always": inlined at
+# the IR level, integrated_count made the articulated-body solve ignore stiction locks (numba
+# 0.68.1; bisected in session 12); as calls, LLVM inlines them just the same.
 
 
 def fused_frame(model, k):
@@ -150,6 +155,33 @@ def _fused_frame(model, k):
     if not _is_fused_type(model):
         return lambda model, k: False
     return lambda model, k: model.frame_fused[k] >= 0
+
+
+def integrated_count(model):
+    """Number of frames the right-hand side computes: those outside the fused subtrees (all
+    of a plain Model's). Loop ``for i in range(integrated_count(model))`` with
+    ``k = integrated_frame(model, i)`` visits them in frame order, parents first."""
+    return model.integrated_frames.shape[0] if isinstance(model, FusedModel) else model.n_frame
+
+
+@overload(integrated_count)
+def _integrated_count(model):
+    if not _is_fused_type(model):
+        return lambda model: model.n_frame
+    return lambda model: model.integrated_frames.shape[0]
+
+
+def integrated_frame(model, position):
+    """The frame at ``position`` among those outside the fused subtrees (a plain Model's
+    frame ``position``)."""
+    return model.integrated_frames[position] if isinstance(model, FusedModel) else position
+
+
+@overload(integrated_frame)
+def _integrated_frame(model, position):
+    if not _is_fused_type(model):
+        return lambda model, position: position
+    return lambda model, position: model.integrated_frames[position]
 
 
 def fused_update(model, data, t):
@@ -471,4 +503,5 @@ def fuse_prescribed_subtrees(model: Model):
         n_breaks += breaks.size
         n_coefs += block.shape[0]
     base = model._replace(pp_breaks=np.concatenate(breaks_all), pp_coefs=np.ascontiguousarray(np.concatenate(coefs_all)))
-    return FusedModel(*base, frame_fused=frame_fused, fused_i=np.array(rows, np.int64))
+    return FusedModel(*base, frame_fused=frame_fused, fused_i=np.array(rows, np.int64),
+                      integrated_frames=np.flatnonzero(frame_fused < 0).astype(np.int64))

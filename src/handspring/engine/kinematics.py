@@ -41,7 +41,7 @@ from handspring.engine.data import (
     GEN_QDD,
     GEN_QFRC_GRAVITY,
 )
-from handspring.engine.fused import fused_frame, fused_update
+from handspring.engine.fused import fused_frame, fused_update, integrated_count, integrated_frame
 from handspring.engine.jit import kernel
 from handspring.engine.model import (
     DRIVER_BREAK_ADR,
@@ -133,9 +133,9 @@ def frame_kinematics(model, data, ncol, fused):
     twists (:func:`apply_point_force`, :func:`mass_matrix_and_bias`).
     """
     fr = data.frame
-    for k in range(model.n_frame):
-        if fused and fused_frame(model, k):
-            continue
+    n = integrated_count(model) if fused else model.n_frame
+    for i in range(n):
+        k = integrated_frame(model, i) if fused else i
         p = model.frame_i[k, FRAME_PARENT]
         if p < 0:
             ang_p = 0.0
