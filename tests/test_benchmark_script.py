@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import handspring
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -56,3 +58,17 @@ def test_benchmark_times_given_parameter_files(tmp_path):
     res = subprocess.run([sys.executable, script, "--params-pseudo-coulomb", str(wrong)], capture_output=True,
                          text=True, timeout=600)
     assert res.returncode == 2 and "ts.toml holds two-state parameters, not pseudo-coulomb" in res.stderr
+
+
+def test_revisions_benchmark_compares_a_checkout_with_itself(tmp_path):
+    """`benchmarks/bench_revisions.py` with the installed package as its own baseline (its compiled
+    kernels already cached): one turn of three calls per revision, and both take the same steps
+    and RHS to the same take-off."""
+    out = tmp_path / "revisions.json"
+    installed = Path(handspring.__file__).resolve().parents[1]
+    subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_revisions.py"), "--baseline", str(installed),
+                    "--turns", "1", "--calls", "3", "--json", str(out)], check=True, capture_output=True, text=True,
+                   timeout=900)
+    (row,) = json.loads(out.read_text())
+    assert row["trial"] == "demo:vault-L1" and row["same_steps_rhs_takeoff"]
+    assert len(row["baseline_ms"]) == len(row["current_ms"]) == 1 and row["current_ms"][0] > 0
