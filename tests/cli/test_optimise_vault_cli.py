@@ -32,7 +32,7 @@ def test_a_run_writes_its_files_and_says_what_it_found(run_dir):
     assert run["objective"] == "rotation" and run["data_origin"] == ["generated"]
     assert set(run["best"]["loads"]) >= {"knee_jrf", "thigh_bending", "vgrf"}
     assert run["best"]["score"] <= run["start"]["score"]  # the start is one of the population's members
-    assert set(tomllib.loads((out / "best.toml").read_text())) == {"hip"}
+    assert set(tomllib.loads((out / "best.toml").read_text())) == {"hip", "flight"}  # the default preparation
     assert "whole vaults" in output and "generated data" in output
 
 
@@ -40,7 +40,8 @@ def test_the_best_technique_replays_exactly(run_dir):
     """simulate whole-vault --technique best.toml gives the run's best rotation and loads to the bit."""
     out, _ = run_dir
     best = json.loads((out / "run.json").read_text())["best"]
-    res = runner.invoke(app, ["simulate", "whole-vault", "--technique", str(out / "best.toml"), "--json"])
+    res = runner.invoke(app, ["simulate", "whole-vault", "--trial", "demo:vault-L1", "--technique", str(out / "best.toml"),
+                              "--json"])
     assert res.exit_code == 0, res.output
     replay = json.loads(res.stdout)
     assert -replay["flight"]["rotation_deg"] == best["rotation"]

@@ -42,3 +42,40 @@ def test_bad_landing_model_and_subject(tmp_path):
     assert res.exit_code == 2 and "--landing-model" in res.output
     res = runner.invoke(app, ["simulate", "whole-vault", "--subject", "demo:nobody"])
     assert res.exit_code == 2 and "demo:subject" in res.output
+
+
+def test_the_demo_whole_vault_is_compared_with_its_measurements():
+    """demo:whole-vault (the default) measured its flight and landing: the JSON puts the simulated
+    beside the measured values and scores the landing against the measured one (landing eq. 1)."""
+    res = runner.invoke(app, ["simulate", "whole-vault", "--json"])
+    assert res.exit_code == 0, res.output
+    c = json.loads(res.stdout)["comparison"]
+    assert c["trial"] == "whole-vault" and c["trial_origin"] == "generated"
+    for key in ("flight_time_s", "flight_rotation_deg", "landing_com_velocity_m_s"):
+        assert {"simulated", "measured"} == set(c[key]), key
+    # the fitted Table 1 contact model is not the truth: close, not equal
+    assert c["flight_time_s"]["simulated"] == pytest.approx(c["flight_time_s"]["measured"], rel=0.15)
+    assert c["landing"]["trial"] == "whole-vault-landing" and 0.0 < c["landing"]["score"] < 100.0
+
+
+@pytest.mark.parametrize("flight", ["recorded", "preparation", "locked"])
+def test_each_flight_drive_runs(flight):
+    res = runner.invoke(app, ["simulate", "whole-vault", "--flight", flight, "--json"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["flight"]["rotation_deg"] < -90.0  # forwards
+
+
+def test_flight_drive_errors():
+    res = runner.invoke(app, ["simulate", "whole-vault", "--trial", "demo:vault-L1", "--flight", "recorded"])
+    assert res.exit_code == 2 and "before any foot reaches the mat" in res.output and "vault-L1" in res.output
+    res = runner.invoke(app, ["simulate", "whole-vault", "--flight", "sideways"])
+    assert res.exit_code == 2 and "--flight" in res.output
+    res = runner.invoke(app, ["simulate", "whole-vault", "--flight-torque"])
+    assert res.exit_code == 2 and "torque-driven joint" in res.output
+
+
+def test_a_torque_driven_knee_stays_driven_in_the_air():
+    res = runner.invoke(app, ["simulate", "whole-vault", "--torque-driven", "knee", "--flight-torque", "--json"])
+    assert res.exit_code == 0, res.output
+    locked = runner.invoke(app, ["simulate", "whole-vault", "--torque-driven", "knee", "--json"])
+    assert json.loads(res.stdout)["flight"]["rotation_deg"] != json.loads(locked.stdout)["flight"]["rotation_deg"]

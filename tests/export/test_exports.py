@@ -114,7 +114,8 @@ def test_trials_show_and_make_demo(tmp_path):
     res = runner.invoke(app, ["trials", "make-demo", "--out", str(tmp_path)])
     assert res.exit_code == 0, res.output
     assert {p.name for p in tmp_path.glob("*.toml")} == {"vault-L1.toml", "vault-L2.toml", "vault-L3.toml",
-                                                          "landing-BR.toml", "landing-FR.toml"}
+                                                          "landing-BR.toml", "landing-FR.toml", "whole-vault.toml"}
+    assert (tmp_path / "whole-vault-landing" / "landing.toml").is_file()
     res = runner.invoke(app, ["trials", "make-demo", "--out", str(tmp_path)])
     assert res.exit_code == 2 and "--force" in res.output
     res = runner.invoke(app, ["trials", "show", "demo:nothing"])

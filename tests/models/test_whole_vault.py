@@ -12,11 +12,11 @@ import pytest
 
 from handspring.engine.data import make_data
 from handspring.engine.kinematics import group_momentum
-from handspring.models.landing import landing_kinematics
+from handspring.models.landing import landing_kinematics, setup_landing, simulate_landing
 from handspring.models.landing_parameters import default_landing_parameters
 from handspring.models.vault import simulate_vault
 from handspring.models.vault_parameters import default_parameters
-from handspring.models.whole_vault import flight_posture, landing_touchdown, simulate_whole_vault
+from handspring.models.whole_vault import flight_posture, land_on_the_mat, landing_touchdown, simulate_whole_vault
 from handspring.subject.demo_subject import resolve_measurements
 from handspring.subject.inertia import subject_from_measurements
 from handspring.subject.subject_file import apply_to_landing, apply_to_vault
@@ -38,6 +38,18 @@ def test_the_contact_is_todays_contact(whole):
     alone = simulate_vault(trial, vault)
     assert result.contact.takeoff == alone.takeoff
     assert np.array_equal(result.contact.histories.q, alone.histories.q)
+
+
+def test_the_landing_stage_from_the_demo_landings_touchdown_is_todays_landing(whole):
+    """Started from Table A7's forward touchdown (demo:landing-FR's), the whole vault's landing
+    stage gives `simulate landing`'s result to the bit."""
+    _, _, landing, _ = whole
+    stage = land_on_the_mat(setup_landing(landing, "forward", 3), 3)
+    today = simulate_landing(landing, "forward", 3)
+    for name in ("t", "vgrf", "hgrf"):
+        assert np.array_equal(getattr(stage, name), getattr(today, name)), name
+    wall = "wall_time_s"
+    assert {k: v for k, v in stage.summary().items() if k != wall} == {k: v for k, v in today.summary().items() if k != wall}
 
 
 def test_the_switch_to_the_landing_keeps_momentum(whole):

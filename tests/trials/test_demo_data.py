@@ -2,17 +2,16 @@
 
 MODELS.md §3: no recorded trials are published, so the demos are generated
 and must say so; the generator is seeded, so regenerating them must give the
-bundled files byte for byte.
+bundled files (numbers to 1e-9).
 """
 
 from __future__ import annotations
 
-import re
 import tomllib
 from pathlib import Path
 
-import numpy as np
 import pytest
+from same_numbers import assert_same_numbers
 
 from handspring.trials.demo_vault import DEMOS, generate
 from handspring.trials.vault_trial import load_vault_trial, resolve_trial
@@ -55,23 +54,14 @@ def test_trial_files_say_generated(name):
 def test_regeneration_reproduces_the_bundled_files(tmp_path):
     """``generate(tmp_path)`` (seed 20101, truth simulation + noise) rewrites
     all six files: the same text lines, and every number equal to 1e-9
-    relative (not bitwise: a change in the engine's summation order or the
-    CPU's instructions moves the last digits)."""
+    relative (:func:`same_numbers.assert_same_numbers`)."""
     written = generate(tmp_path)
     assert [p.name for p in written] == [f"{n}.toml" for n in NAMES]
-    number = re.compile(r"-?\d+\.?\d*(?:[eE][-+]?\d+)?")
     for name in NAMES:
         for suffix in (".toml", ".csv"):
-            new = (tmp_path / f"{name}{suffix}").read_text().splitlines()
-            old = bundled(name).with_suffix(suffix).read_text().splitlines()
-            assert len(new) == len(old), f"{name}{suffix}: line count"
-            for i, (a, b) in enumerate(zip(new, old)):
-                assert number.sub("#", a) == number.sub("#", b), f"{name}{suffix} line {i + 1}: {a!r} vs {b!r}"
-                x = np.array([float(v) for v in number.findall(a)])
-                y = np.array([float(v) for v in number.findall(b)])
-                np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-9, err_msg=f"{name}{suffix} line {i + 1}")
+            assert_same_numbers(tmp_path / f"{name}{suffix}", bundled(name).with_suffix(suffix))
 
-# Elite handspring vaults (docs/trials.md, "Demonstration vaults"): the table contact converts
+# Elite handspring vaults (docs/demo-trials.md, "Demonstration vaults"): the table contact converts
 # horizontal into vertical velocity, about 5 m/s forwards and 1 m/s upwards at touchdown to about
 # 3.5-4 m/s forwards and 2.2-3.5 m/s upwards at take-off, in 0.17-0.23 s, the body rotating forwards
 # (clockwise, negative) at 200-350 °/s.

@@ -228,7 +228,25 @@ CORRUPTIONS = {
                           "L1.csv", "column hip_deg, line 6", "missing value"),
     "too few samples": (_keep_rows(5), "L1.csv", "column time_s", "too few"),
     "short row": (_sub(_ROWS[3], ",".join(_ROW4[:-1])), "L1.csv", "line 6", "number of values"),
+    "unknown kind": (_sub('kind = "vault"', 'kind = "vaults"'), "L1.toml", "trial.kind", "whole-vault"),
+    "zero flight time": (_sub("contact_time = 0.2", "contact_time = 0.2\nflight_time = 0.0"),
+                         "L1.toml", "measured.flight_time", "zero"),
+    "landing without file": (_sub("[measured]", "[landing]\n\n[measured]"), "L1.toml", "landing.file", "missing"),
 }
+
+
+def test_a_whole_vault_trial_round_trips(tmp_path):
+    """kind, the flight's measurements (rotation in degrees in the file) and the landing file
+    reference are read and written back unchanged."""
+    toml = TOML.replace('kind = "vault"', 'kind = "whole-vault"').replace(
+        "max_fingertip_displacement = 0.03", "max_fingertip_displacement = 0.03\nflight_time = 0.8\n"
+        "flight_rotation = -150.0\nlanding_com_velocity = [3.9, -5.3]\n\n[landing]\nfile = \"L1-landing/landing.toml\"")
+    trial = load_vault_trial(write(tmp_path, toml))
+    assert trial.kind == "whole-vault" and trial.landing_file == "L1-landing/landing.toml"
+    assert trial.measured.flight_rotation == pytest.approx(math.radians(-150.0), rel=1e-15)
+    (tmp_path / "again").mkdir()
+    again = load_vault_trial(save_vault_trial(trial, tmp_path / "again" / "L1.toml"))
+    assert again == trial and again.landing_file == trial.landing_file
 
 
 @pytest.mark.parametrize("case", CORRUPTIONS, ids=list(CORRUPTIONS))

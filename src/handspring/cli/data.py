@@ -43,7 +43,7 @@ def trials_show_cmd(trial: str = typer.Argument(..., help="trial TOML file or de
     """Summarise a trial: origin, sampling, initial conditions and measured quantities."""
     with command_errors():
         kind, t = load_any_trial(trial)
-    table = Table(title=f"{kind} trial {t.name}", show_header=False)
+    table = Table(title=f"{getattr(t, 'kind', kind)} trial {t.name}", show_header=False)
     table.add_column("field")
     table.add_column("value")
     origin = "GENERATED demonstration data (not recorded)" if t.origin == "generated" else t.origin
@@ -61,9 +61,15 @@ def trials_show_cmd(trial: str = typer.Argument(..., help="trial TOML file or de
                       f"{np.degrees(ini.trunk_angle):.1f}°")
         table.add_row("measured histories", ", ".join(t.measured_histories) or "none")
         if t.measured is not None:
+            from handspring.trials.vault_trial import measured_unit
+
             for k, v in t.measured.model_dump().items():
                 if v is not None:
-                    table.add_row(f"measured {k}", str(np.round(np.asarray(v, float), 5).tolist()))
+                    unit = measured_unit(k)
+                    value = np.degrees(v) if unit.startswith("deg") else np.asarray(v, float)
+                    table.add_row(f"measured {k}", f"{np.round(value, 5).tolist()} {unit}")
+        if t.landing_file:
+            table.add_row("measured landing", f"{t.landing_file} (landing trial)")
     else:
         import numpy as np
 
@@ -82,12 +88,13 @@ def trials_show_cmd(trial: str = typer.Argument(..., help="trial TOML file or de
 def trials_make_demo_cmd(out: Path = typer.Option(..., help="directory for the regenerated demo trials"),
                          force: bool = typer.Option(False, help="overwrite existing files")):
     """Regenerate the demonstration trials (GENERATED) from their documented scripts."""
-    from handspring.trials import demo_landing, demo_vault
+    from handspring.trials import demo_landing, demo_vault, demo_whole_vault
 
     with command_errors():
-        for name in (*demo_vault.DEMOS, *demo_landing.DEMOS):
+        for name in (*demo_vault.DEMOS, *demo_landing.DEMOS, demo_whole_vault.NAME):
             refuse_overwrite(force, out / f"{name}.toml")
-    paths = demo_vault.generate(out) + demo_landing.generate(out)
+        refuse_overwrite(force, out / demo_whole_vault.LANDING_DIR / "landing.toml")
+    paths = demo_vault.generate(out) + demo_landing.generate(out) + demo_whole_vault.generate(out)
     for p in paths:
         console.print(f"wrote {p}")
     console.print("[bold yellow]these trials are GENERATED demonstration data, not recorded performances[/]")

@@ -261,14 +261,20 @@ def simulate_landing_cmd(
 
 @simulate_app.command("whole-vault")
 def simulate_whole_vault_cmd(
-    trial: str = typer.Option("demo:vault-L1", help="vault trial (table contact): TOML file or demo:NAME"),
+    trial: str = typer.Option("demo:whole-vault", help="vault or whole-vault trial: TOML file or demo:NAME"),
     friction: str = typer.Option("two-state", help="two-state | pseudo-coulomb"),
     params: Path | None = typer.Option(None, help="vault parameter TOML file (default: the paper's Table 1 or 2)"),
     landing_model: int = typer.Option(3, help="landing model: 1 torque generators | 2 with SECs | 3 lumped muscles"),
     activations: Path | None = typer.Option(None, help="landing activation TOML file (default: Table A8, forward)"),
+    flight: str = typer.Option("auto", help="the angle-driven joints in the air: recorded (the trial's own angles; "
+                               "a whole-vault trial) | preparation (hips and knees step to a landing posture) | "
+                               "locked | auto (recorded for a whole-vault trial, else preparation)"),
     torque_driven: list[str] = typer.Option([], help="contact joint moved by torque generators instead of the "
                                             "recorded angle (shoulder, hip, knee), repeatable; constant activations "
                                             "unless --technique gives them"),
+    flight_torque: bool = typer.Option(False, help="keep the torque-driven joints driven by their generators in "
+                                       "the air (with the landing model's hip and knee end stops) instead of "
+                                       "holding their take-off angles"),
     technique: Path | None = typer.Option(None, help="technique file of the torque-driven joints (and the flight's "
                                           "landing preparation), e.g. DIR/best.toml of `handspring optimise vault`"),
     subject: str = typer.Option("demo:subject", help="subject file for both models' segments (default: the "
@@ -288,24 +294,34 @@ def simulate_whole_vault_cmd(
 
         if landing_model not in (1, 2, 3):
             raise InputError("<command line>", "--landing-model", f"must be 1, 2 or 3, got {landing_model}")
+        if flight not in FLIGHT_CHOICES:
+            raise InputError("<command line>", "--flight", f"must be one of {', '.join(FLIGHT_CHOICES)}, got {flight!r}")
         _check_outputs(force, plot, save)
         t, p = _load_vault_inputs(trial, friction if params is None else None, params)
         person = resolve_subject(subject)
         landing = apply_to_landing(default_landing_parameters(), person)
         acts = load_activations(activations, landing) if activations else None
         vault = apply_to_vault(p, person)
-        contact_setup, preparation = _torque_driven_contact(t, vault, landing, torque_driven, technique)
+        contact_setup, drives, preparation = _torque_driven_contact(t, vault, landing, torque_driven, technique)
+        if flight_torque and not drives:
+            raise InputError("<command line>", "--flight-torque", "needs a torque-driven joint (--torque-driven or "
+                             "--technique)")
         result = simulate_whole_vault(t, vault, landing, landing_model, acts, contact_setup=contact_setup,
-                                      preparation=preparation)
+                                      preparation=_flight_drive(flight, t, preparation, technique),
+                                      torques=_flight_torques(drives, landing) if flight_torque else None)
         result.subject = f"{person.subject.name} ({person.subject.data_origin})"
+        result.comparison = _whole_vault_comparison(result, t, trial)
     if save is not None or plot is not None:
-        _whole_vault_files(result, save, plot)
+        _whole_vault_files(result, save, plot, t)
     _report(result, _print_whole_vault, json_out, plot, save)
 
 
+FLIGHT_CHOICES = ("auto", "recorded", "preparation", "locked")
+
+
 def _torque_driven_contact(trial, vault, strength, joints, technique_file):
-    """(the contact setup with torque-driven joints or None, the flight's landing preparation)."""
-    from handspring.models.flight import LandingPreparation
+    """(the contact setup with torque-driven joints or None, their drives, the flight's landing
+    preparation from the technique file or None)."""
     from handspring.models.vault import setup_vault
     from handspring.models.vault_technique import check_joints, constant_technique, load_technique, torque_drives
 
@@ -316,13 +332,56 @@ def _torque_driven_contact(trial, vault, strength, joints, technique_file):
             raise InputError(technique_file, "(tables)", f"the file drives {', '.join(technique)} but --torque-driven "
                              f"names {', '.join(joints)}; make them agree or leave --torque-driven out")
         technique = technique or constant_technique(joints, trial.initial.time)
-    preparation = preparation or LandingPreparation()
     if not technique:
-        return None, preparation
-    return setup_vault(trial, vault, torque_driven=torque_drives(technique, strength)), preparation
+        return None, {}, preparation
+    drives = torque_drives(technique, strength)
+    return setup_vault(trial, vault, torque_driven=drives), drives, preparation
 
 
-def _whole_vault_files(result, save: Path | None, plot: Path | None) -> None:
+def _flight_drive(choice: str, trial, preparation, technique_file):
+    """What moves the angle-driven joints in the air (:func:`simulate_whole_vault`'s ``preparation``)."""
+    from handspring.models.flight import LandingPreparation, RecordedFlight
+
+    if choice == "auto":
+        choice = "recorded" if trial.kind == "whole-vault" and preparation is None else "preparation"
+    if preparation is not None and choice != "preparation":
+        raise InputError(technique_file, "flight", f"the file sets a landing preparation, but --flight {choice} "
+                         "does not use one; leave --flight out or drop the [flight] table")
+    if choice == "recorded":
+        return RecordedFlight(trial)
+    return None if choice == "locked" else preparation or LandingPreparation()
+
+
+def _flight_torques(drives: dict, strength):
+    """The contact's torque drives kept in the air, with the landing model's hip and knee end stops."""
+    from handspring.models.flight import FlightTorques
+
+    stops = {j: getattr(strength.joint_limits, j) for j in drives if j in ("hip", "knee")}
+    return FlightTorques(drives, stops)
+
+
+def _whole_vault_comparison(result, trial, spec: str) -> dict | None:
+    """Simulated against measured flight and landing, for a trial that measured them (None if not)."""
+    m = trial.measured
+    pairs = {} if m is None else {
+        "flight_time_s": (result.flight.duration_s, m.flight_time),
+        "flight_rotation_deg": (result.flight.rotation_deg, None if m.flight_rotation is None
+                                else math.degrees(m.flight_rotation)),
+        "landing_com_velocity_m_s": (list(map(float, result.flight.histories.com[-1, 2:]))
+                                     if result.flight.histories is not None else None,
+                                     None if m.landing_com_velocity is None else list(map(float, m.landing_com_velocity)))}
+    out = {k: {"simulated": s, "measured": r} for k, (s, r) in pairs.items() if r is not None}
+    if trial.landing_file:
+        from handspring.scoring.landing import landing_components
+        from handspring.trials.landing_trial import load_landing_trial
+        from handspring.trials.vault_trial import resolve_trial
+
+        measured = load_landing_trial(resolve_trial(spec).parent / trial.landing_file)
+        out["landing"] = {"trial": measured.name, **landing_components(result.landing, measured)}
+    return {"trial": trial.name, "trial_origin": trial.origin, **out} if out else None
+
+
+def _whole_vault_files(result, save: Path | None, plot: Path | None, trial) -> None:
     from handspring.models.flight import TABLE_ABOVE_MAT
     from handspring.models.whole_vault_output import history_columns
     from handspring.trials.origin import origin_label
@@ -344,7 +403,10 @@ def _whole_vault_files(result, save: Path | None, plot: Path | None) -> None:
         s = result.summary()
         title = (f"Whole vault, trial {result.contact.trial_name} ({origin}); landing Model {s['landing']['model']}\n"
                  f"flight {s['flight']['duration_s']:.2f} s, rotation {s['flight']['rotation_deg']:.0f}°")
-        plot_whole_vault(cols, segments, plot, title, -TABLE_ABOVE_MAT)
+        h = trial.measured_histories
+        recorded = ({"time_s": trial.time, "com_x_m": h["com_x"], "com_y_m": h["com_y"],
+                     "label": f"recorded CoM ({origin})"} if "com_x" in h and "com_y" in h else None)
+        plot_whole_vault(cols, segments, plot, title, -TABLE_ABOVE_MAT, recorded)
 
 
 def _print_whole_vault(result) -> None:
@@ -369,4 +431,28 @@ def _print_whole_vault(result) -> None:
     t.add_row("switch", "kinetic energy change at mat touchdown (J)", f"{s['landing_energy_change_J']:.2f}")
     t.add_row("switch", "landing CoM above the flight's (m)", f"{s['landing_com_offset_m']:.3f}")
     console.print(t)
+    if s.get("comparison"):
+        _print_whole_vault_comparison(s["comparison"])
     console.print(f"{s['wall_time_s'] * 1e3:.1f} ms for the whole vault")
+
+
+def _print_whole_vault_comparison(c: dict) -> None:
+    from handspring.trials.origin import origin_label
+
+    t = Table(title=f"against trial {c['trial']} ({origin_label(c['trial_origin'])})", show_header=True)
+    for column in ("quantity", "simulated", "measured"):
+        t.add_column(column, justify="left" if column == "quantity" else "right")
+
+    def text(v):
+        return f"({v[0]:.2f}, {v[1]:.2f})" if isinstance(v, list) else f"{v:.3f}"
+
+    labels = {"flight_time_s": "flight time (s)", "flight_rotation_deg": "trunk rotation in flight (°)",
+              "landing_com_velocity_m_s": "CoM velocity at mat touchdown (m/s)"}
+    for key, label in labels.items():
+        if key in c:
+            t.add_row(label, text(c[key]["simulated"]), text(c[key]["measured"]))
+    console.print(t)
+    if "landing" in c:
+        lc = c["landing"]
+        console.print(f"landing against {lc['trial']}: score {lc['score']:.1f} % (VGRF {lc['vgrf']:.1f} %, "
+                      f"HGRF {lc['hgrf']:.1f} %, joint angles {lc['joint_angles']:.1f} %, trunk {lc['trunk']:.1f}°)")

@@ -128,7 +128,7 @@ def build_spec(trial, params: VaultParameters, noise_sd=None, skin: SkinComplian
         c[:, 0] += JOINT_OFFSETS[joint]
         if joint in torque_driven:
             recorded[joint] = (np.asarray(trial.time), np.array([ppoly_eval3(b, c, float(t))[0] for t in trial.time]))
-            spec.add(_actuator(joint, torque_driven[joint]))
+            spec.add(torque_actuator(joint, torque_driven[joint]))
         else:
             spec.prescribe(joint, TimeFunction(b, c))
     prescribe_dependent(spec, params.gymnast, recorded)
@@ -142,7 +142,8 @@ def build_spec(trial, params: VaultParameters, noise_sd=None, skin: SkinComplian
     return spec
 
 
-def _actuator(joint: str, drive: TorqueDrive) -> TorqueActuator:
+def torque_actuator(joint: str, drive: TorqueDrive) -> TorqueActuator:
+    """The :class:`TorqueActuator` of ``drive`` on the vault tree coordinate ``joint``."""
     # trial angle (deg) = degrees(q) - degrees(offset); reversed: 360° minus it
     trial_offset = -math.degrees(JOINT_OFFSETS[joint])
     offset, sign = (360.0 - trial_offset, -1.0) if drive.reversed_angle else (trial_offset, 1.0)

@@ -98,8 +98,9 @@ def run_vault_optimisation(trial: str, joints, objective: str, limits: dict, eva
 
         def write_best(x, directory: Path):
             comment = f"optimised for {objective} on {trial} ({origin} data)"
-            atomic_write_text(directory / "best.toml", technique_toml(technique_from(goal.space, x), _flight_of(goal, x),
-                                                                      comment=comment))
+            # the [flight] table always: the preparation the vaults were evaluated with, chosen or default
+            atomic_write_text(directory / "best.toml", technique_toml(technique_from(goal.space, x),
+                                                                      preparation_from(goal.space, x), comment=comment))
             acts = goal.landing_activations(x)
             if acts is not None:
                 atomic_write_text(directory / "best_landing_activations.toml", activations_toml(acts, comment=comment))
@@ -112,11 +113,6 @@ def run_vault_optimisation(trial: str, joints, objective: str, limits: dict, eva
         evaluator.close()
     _complete_run_record(Path(out), best, start)
     return TechniqueRun(goal, result, best, start, origin)
-
-
-def _flight_of(goal: VaultTechniqueObjective, x):
-    """The flight's preparation when the optimiser chose it, else None (the default)."""
-    return preparation_from(goal.space, x) if any(n.startswith("flight.") for n in goal.space.names) else None
 
 
 def _complete_run_record(out: Path, best: dict, start: dict) -> None:

@@ -9,7 +9,7 @@ here (MODELS.md §3):
    falls from about 150° to about 100°), the shoulder angle closes by about
    10° and opens again, the hips extend from a slight arch, and the palm's
    push-off lifts the hand at the end;
-2. an elite handspring touchdown (docs/trials.md, "Demonstration vaults"):
+2. an elite handspring touchdown (docs/demo-trials.md, "Demonstration vaults"):
    CoM velocity about 5 m/s forwards and 1 m/s upwards, the body rotating
    forwards at 265-285 °/s, the palm tilted 3-4° fingers up, its base 2 mm
    above the table, so the palm base lands first and the knuckle and the

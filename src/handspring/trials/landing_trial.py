@@ -34,6 +34,7 @@ import numpy as np
 from handspring.common.errors import InputError, raise_collected
 from handspring.common.files import input_file, read_text
 from handspring.common.toml_input import read_toml
+from handspring.common.toml_output import toml_string
 from handspring.trials.origin import origin_label
 
 FORCE_COLUMNS = ("time_s", "vgrf_N", "hgrf_N")
@@ -171,9 +172,9 @@ def save_landing_trial(trial: LandingTrial, path, overwrite: bool = False) -> Pa
     note = GENERATED_NOTE + "\n" if trial.origin == "generated" else ""
     path.write_text(
         f"{note}# handspring landing trial; format and conventions: docs/trials.md\n\n[trial]\n"
-        f"name = {trial.name!r}\nkind = \"landing\"\nvault = {trial.vault!r}\norigin = {trial.origin!r}\n"
-        f"description = {trial.description!r}\n\n[forces]\nfile = {forces.name!r}\n\n"
-        f"[kinematics]\nfile = {kin.name!r}\n".replace("'", '"'))
+        f"name = {toml_string(trial.name)}\nkind = \"landing\"\nvault = {toml_string(trial.vault)}\n"
+        f"origin = {toml_string(trial.origin)}\ndescription = {toml_string(trial.description)}\n\n"
+        f"[forces]\nfile = {toml_string(forces.name)}\n\n[kinematics]\nfile = {toml_string(kin.name)}\n")
     _write_csv(forces, note, FORCE_COLUMNS, [trial.force_time, trial.vgrf, trial.hgrf])
     _write_csv(kin, note, KINEMATIC_COLUMNS, [trial.kinematics_time, *(trial.angles[a] for a in ANGLE_NAMES)])
     return path

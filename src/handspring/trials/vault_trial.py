@@ -30,6 +30,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, mo
 
 from handspring.common.errors import InputError, InputErrors, raise_collected
 from handspring.common.files import input_file, read_text
+from handspring.common.toml_output import toml_string
 from handspring.spec.splines import QUINTIC_MIN_SAMPLES, fit_quintic
 from handspring.trials.origin import origin_label
 
@@ -41,6 +42,7 @@ CSV_OPTIONAL = {"shoulder_displacement": "m", "table_angle": "deg", "fingertip_t
 MEASURED_HISTORIES = tuple(CSV_OPTIONAL)  # keys of VaultTrial.measured_histories
 POSE_HISTORIES = ("trunk_angle", "com_x", "com_y")  # the recorded whole-body pose (trials.recorded_pose)
 ORIGINS = ("generated", "recorded")
+KINDS = ("vault", "whole-vault")  # a whole-vault trial's kinematics run through the mat touchdown
 GENERATED_NOTE = "# generated demonstration data, not a recorded performance"
 _UNIT_NAMES = {"s": "seconds", "deg": "degrees", "m": "metres"}
 _CTX = Context(prec=60)  # 60 significant digits: far beyond double precision
@@ -185,16 +187,20 @@ class MeasuredOutcome(_Frozen):
     takeoff_trunk_angular_velocity: float | None = None  # rad/s
     max_depression: Vec3 | None = None  # m, (fingertip, knuckle, palm base), >= 0 = into surface
     max_fingertip_displacement: float | None = None  # m, max |tangential| from touchdown, >= 0
+    flight_time: float | None = None  # s, take-off to the mat touchdown, > 0 (whole-vault trials)
+    flight_rotation: float | None = None  # rad, the trunk's rotation in that flight, + counter-clockwise
+    landing_com_velocity: Vec2 | None = None  # m/s, the CoM's at the mat touchdown
 
     @model_validator(mode="after")
     def _physical(self):
         for name in ("contact_time", "takeoff_trunk_angle", "takeoff_trunk_angular_velocity",
-                     "max_fingertip_displacement"):
+                     "max_fingertip_displacement", "flight_time", "flight_rotation"):
             value = getattr(self, name)
             if value is not None and not np.isfinite(value):
                 raise InputError(_PYTHON, name, f"not finite ({value})")
-        if self.contact_time is not None:
-            _positive(_PYTHON, "contact_time", self.contact_time, "s")
+        for name in ("contact_time", "flight_time"):
+            if getattr(self, name) is not None:
+                _positive(_PYTHON, name, getattr(self, name), "s")
         if self.max_depression is not None:
             _positive(_PYTHON, "max_depression", self.max_depression, "m", allow_zero=True)
         if self.max_fingertip_displacement is not None:
@@ -211,7 +217,9 @@ class VaultTrial(_Frozen):
     ``time``); ``measured_histories`` keyed by a subset of
     ``shoulder_displacement`` (m), ``table_angle`` (rad) and
     ``fingertip_tangential`` (m), NaN where not measured. Arrays are read-only.
-    ``origin`` says whether the data are ``generated`` or ``recorded``.
+    ``origin`` says whether the data are ``generated`` or ``recorded``. ``kind``
+    ``whole-vault``: the kinematics run on through the flight to the mat touchdown,
+    which the flight's joints then follow; ``landing_file`` names the measured landing.
     """
 
     name: str
@@ -224,13 +232,14 @@ class VaultTrial(_Frozen):
     joint_angles: dict[str, Series]
     measured_histories: dict[str, Series] = {}
     measured: MeasuredOutcome | None = None
+    landing_file: str = ""  # a whole-vault trial's measured landing (landing-trial TOML), relative to the trial
 
     @model_validator(mode="after")
     def _consistent(self):
         if not self.name.strip():
             raise InputError(_PYTHON, "name", "empty trial name")
-        if self.kind != "vault":
-            raise InputError(_PYTHON, "kind", f"unknown kind {self.kind!r}: expected 'vault'")
+        if self.kind not in KINDS:
+            raise InputError(_PYTHON, "kind", f"unknown kind {self.kind!r}: expected 'vault' or 'whole-vault'")
         if self.origin not in ORIGINS:
             raise InputError(_PYTHON, "origin", f"unknown origin {self.origin!r}: "
                                                 f"expected 'generated' or 'recorded'")
@@ -305,9 +314,18 @@ _SCHEMA = {
                  "takeoff_trunk_angle": ("angle", False, "deg"),
                  "takeoff_trunk_angular_velocity": ("angle", False, "deg/s"),
                  "max_depression": ("vec3", False, "m"),
-                 "max_fingertip_displacement": ("number", False, "m")},
+                 "max_fingertip_displacement": ("number", False, "m"),
+                 "flight_time": ("number", False, "s"),
+                 "flight_rotation": ("angle", False, "deg"),
+                 "landing_com_velocity": ("vec2", False, "m/s")},
+    "landing": {"file": ("text", True, "")},
 }
 _REQUIRED_SECTIONS = ("trial", "initial", "kinematics")
+
+
+def measured_unit(name: str) -> str:
+    """The file's unit of the ``[measured]`` field ``name`` (deg for angles, which are rad inside)."""
+    return _SCHEMA["measured"][name][2]
 _TOML_TYPES = {str: "string", Decimal: "float", int: "integer", bool: "boolean",
                list: "array", dict: "table"}
 
@@ -486,7 +504,7 @@ def load_vault_trial(path) -> VaultTrial:
             **doc["trial"], initial=doc["initial"], table=doc.get("table", {}),
             time=columns["time"], joint_angles={j: columns[j] for j in JOINTS},
             measured_histories={k: columns[k] for k in MEASURED_HISTORIES if k in columns},
-            measured=measured)
+            measured=measured, landing_file=doc.get("landing", {}).get("file", ""))
     except InputError as exc:  # semantic checks of the model: re-source to the TOML
         def resourced(e):
             top = e.field.split(".")[0].split("[")[0]
@@ -523,6 +541,7 @@ def _toml_values(trial: VaultTrial, csv_name: str) -> dict:
            "kinematics": {"file": csv_name}}
     if trial.measured is not None:
         doc["measured"] = {k: getattr(trial.measured, k) for k in _SCHEMA["measured"]}
+    doc["landing"] = {"file": trial.landing_file or None}
     return doc
 
 
@@ -543,27 +562,12 @@ def _toml_lines(doc: dict) -> list[str]:
 
 def _toml_literal(kind: str, value) -> str:
     if kind == "text":
-        return _toml_string(value)
+        return toml_string(value)
     if kind == "angle":
         return rad_to_deg_text(value)
     if kind == "number":
         return repr(float(value))
     return "[" + ", ".join(repr(float(v)) for v in value) + "]"
-
-
-def _toml_string(text: str) -> str:
-    """TOML basic string: quote, backslash and control characters escaped."""
-    out = []
-    for ch in text:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ch == "\n":
-            out.append("\\n")
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04x}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
 
 
 def _csv_lines(trial: VaultTrial) -> list[str]:

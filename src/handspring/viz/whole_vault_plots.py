@@ -36,8 +36,10 @@ def draw_apparatus(ax, x_end: float, mat_y: float) -> None:
     ax.fill_between([TABLE_LENGTH, x_end], mat_y - 0.2, mat_y, color="#c6dbef", zorder=0, label="landing mat")
 
 
-def plot_whole_vault(cols: dict, segments: list, path: str | Path, title: str, mat_y: float) -> Path:
-    """Write the figure for :func:`handspring.models.whole_vault_output.history_columns` output."""
+def plot_whole_vault(cols: dict, segments: list, path: str | Path, title: str, mat_y: float,
+                     recorded: dict | None = None) -> Path:
+    """Write the figure for :func:`handspring.models.whole_vault_output.history_columns` output;
+    ``recorded`` ({time_s, com_x_m, com_y_m, label}, NaN where not measured) adds a trial's CoM."""
     fig = plt.figure(figsize=(11, 8), constrained_layout=True)
     grid = fig.add_gridspec(2, 2, height_ratios=(1.6, 1.0))
     ax = fig.add_subplot(grid[0, :])
@@ -45,6 +47,8 @@ def plot_whole_vault(cols: dict, segments: list, path: str | Path, title: str, m
     for p, (label, colour) in PHASE_STYLE.items():
         k = phase == p
         ax.plot(cols["com_x_m"][k], cols["com_y_m"][k], color=colour, lw=2.0, label=f"CoM, {label}")
+    if recorded is not None:
+        ax.plot(recorded["com_x_m"], recorded["com_y_m"], "k--", lw=1.2, label=recorded["label"])
     _sticks(ax, cols, segments, lambda p: PHASE_STYLE[p][1])
     draw_apparatus(ax, np.nanmax(cols["com_x_m"]) + 1.0, mat_y)
     ax.set_aspect("equal")
