@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Time one vault contact with two revisions of handspring, in turns, each in its own process.
+"""Time one vault contact or landing with two revisions of handspring, in turns, each in its own process.
 
 A change to the compiled kernels cannot be timed against its predecessor inside one
 process, and on a shared machine two runs minutes apart differ by more than the change.
@@ -14,8 +14,11 @@ The baseline is another checkout (its compiled kernels are cached apart, by thei
 hash), e.g.::
 
     git worktree add /tmp/base HEAD~1
-    python benchmarks/bench_revisions.py --baseline /tmp/base --turns 8 --trial demo:vault-L1 --trial demo:vault-L3
+    python benchmarks/bench_revisions.py --baseline /tmp/base --turns 8 --trial demo:vault-L1 --trial landing:forward:3
     git worktree remove /tmp/base
+
+``--trial landing:VAULT:MODEL`` times a 100 ms landing (Table A7's touchdown, Table A8's
+activations, the landing's default options) instead of a vault contact.
 
 The first turn of a fresh baseline compiles its kernels (two to three minutes).
 """
@@ -38,9 +41,16 @@ from handspring.models.vault import setup_vault
 from handspring.models.vault_parameters import default_parameters
 from handspring.trials.vault_trial import load_vault_trial, resolve_trial
 trial_name, friction, calls = sys.argv[1], sys.argv[2], int(sys.argv[3])
-trial = load_vault_trial(resolve_trial(trial_name))
-setup = setup_vault(trial, default_parameters(friction))
-args = (setup.model, setup.y0, setup.mode0, trial.initial.time, float(trial.time[-1]), SimulationOptions())
+if trial_name.startswith("landing:"):  # landing:VAULT:MODEL, 100 ms from Table A7 with Table A8
+    from handspring.models.landing import landing_options, setup_landing
+    from handspring.models.landing_parameters import default_landing_parameters
+    _, vault, number = trial_name.split(":")
+    setup = setup_landing(default_landing_parameters(), vault, int(number))
+    args = (setup.model, setup.y0, setup.mode0, 0.0, 0.1, landing_options())
+else:
+    trial = load_vault_trial(resolve_trial(trial_name))
+    setup = setup_vault(trial, default_parameters(friction))
+    args = (setup.model, setup.y0, setup.mode0, trial.initial.time, float(trial.time[-1]), SimulationOptions())
 r = run(*args, index=setup.index)
 times = []
 for _ in range(calls):
@@ -75,7 +85,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--baseline", type=Path, required=True,
                         help="checkout of the baseline revision (or a directory holding its handspring package)")
-    parser.add_argument("--trial", action="append", help="demo:NAME or a trial file (repeatable)")
+    parser.add_argument("--trial", action="append", help="demo:NAME, a trial file or landing:VAULT:MODEL (repeatable)")
     parser.add_argument("--friction", default="two-state", choices=("two-state", "pseudo-coulomb"))
     parser.add_argument("--turns", type=int, default=5)
     parser.add_argument("--calls", type=int, default=300, help="timed calls of run per process")

@@ -46,13 +46,11 @@ def test_warm_up_command_warms_every_family(empty_cache):
     assert "kernels warm" in res.stdout
 
 
-def test_the_estimate_counts_the_batch_as_its_own_loop_once_the_vault_is_compiled(monkeypatch):
-    """bench_compile.py: from an empty cache the batch family takes 210 s alone but 11 s after
-    the vault family (it reuses the vault's kernels); every family cold: about 5.5 min."""
-    from handspring.cli import warm_up
-
-    monkeypatch.setattr(warm_up, "is_warm", lambda family: False)
-    assert warm_up.typical_seconds(["vault-batch"]) == 210
-    assert warm_up.typical_seconds(warm_up.FAMILIES) == 205 + 11 + 110 + 1
-    monkeypatch.setattr(warm_up, "is_warm", lambda family: family == "vault")
-    assert warm_up.typical_seconds(["vault-batch"]) == 11
+def test_the_estimate_counts_the_shared_kernels_once(monkeypatch):
+    """Every model has one type: from an empty cache the first family compiles the shared
+    integrator and output pass (about 150 s), each family adds only its own kernels (1-11 s)."""
+    monkeypatch.setattr(wu, "is_warm", lambda family: False)
+    assert wu.typical_seconds(["vault"]) == 150 + 1
+    assert wu.typical_seconds(wu.FAMILIES) == 150 + 1 + 11 + 3 + 1
+    monkeypatch.setattr(wu, "is_warm", lambda family: family == "vault")
+    assert wu.typical_seconds(["landing"]) == 3

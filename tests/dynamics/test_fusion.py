@@ -29,9 +29,9 @@ import pytest
 from handspring.dynamics.forward import rhs_outlined
 from handspring.dynamics.fusion import cached_tabulate, fusable_subtrees, tabulate
 from handspring.engine.data import make_data
-from handspring.engine.fused import FusedModel, integrated_count, integrated_frame, plain_model
+from handspring.engine.fused import fused_frames, has_fused_subtrees, integrated_count, integrated_frame, plain_model
 from handspring.engine.jit import kernel
-from handspring.engine.model import FRAME_PARENT
+from handspring.engine.model import FRAME_PARENT, fused_rows
 from handspring.integrate.simulate import SimulationOptions, evaluate, run
 from handspring.models.landing import setup_landing
 from handspring.models.landing_parameters import default_landing_parameters
@@ -56,15 +56,15 @@ def _run(model, setup, trial):
 def test_the_vault_upper_body_fuses_and_nothing_else(vault):
     trial, setup = vault
     model, index = setup.model, setup.index
-    assert isinstance(model, FusedModel)
-    fused = sorted(k for name, k in index.frames.items() if model.frame_fused[k] >= 0)
+    assert has_fused_subtrees(model)
+    fused = sorted(k for name, k in index.frames.items() if fused_frames(model)[k])
     names = {k: name for name, k in index.frames.items()}
     assert [names[k] for k in fused] == ["shoulder_frame", "upper_trunk", "lower_trunk", "thighs", "shanks"]
-    assert model.fused_i[0, 0] == index.frames["shoulder_slide"]
+    assert fused_rows(model)[0, 0] == index.frames["shoulder_slide"]
     plain, _ = compile_model(build_spec(trial, default_parameters("two-state"), None, None, None), fuse=False)
-    assert not isinstance(plain, FusedModel)
+    assert not has_fused_subtrees(plain) and type(plain) is type(model)  # one type for all
     landing = setup_landing(default_landing_parameters(), "forward", 3).model
-    assert not isinstance(landing, FusedModel) and fusable_subtrees(landing) == []
+    assert not has_fused_subtrees(landing) and fusable_subtrees(landing) == []
 
 
 @kernel
@@ -77,7 +77,7 @@ def _visited(model, out):
 def test_the_right_hand_side_visits_the_frames_outside_the_fused_subtrees(vault):
     _, setup = vault
     fused, full = setup.model, plain_model(setup.model)
-    outside = np.flatnonzero(fused.frame_fused < 0)
+    outside = np.flatnonzero(~fused_frames(fused))
     assert outside.tolist() == [0, 1, 2, 3, 4, 5, 6]  # table, hand x/y/angle, fingers, arms, shoulder slide
     for model, expected in ((fused, outside), (full, np.arange(full.n_frame))):
         out = np.full(model.n_frame, -1, np.int64)
@@ -133,7 +133,7 @@ def test_tables_are_shared_by_models_with_the_same_kinematics(vault):
     a, b, c = (_unfused(trial, p) for p in (params, stiffer, _bent(params, 5.0)))
     assert not np.array_equal(a.contact_f, b.contact_f) and not np.array_equal(a.pp_coefs, c.pp_coefs)
     frames = fusable_subtrees(a)[0]
-    attach = int(setup.model.fused_i[0, 0])
+    attach = int(fused_rows(setup.model)[0, 0])
     table_a, table_b, table_c = (cached_tabulate(m, frames, attach) for m in (a, b, c))
     assert table_a[1] is table_b[1] and table_c[1] is not table_a[1]
     fresh = tabulate(c, frames, attach)
@@ -152,7 +152,7 @@ def test_table_cache_serves_threads_while_it_evicts(vault, monkeypatch):
     params = default_parameters("two-state")
     models = [_unfused(trial, _bent(params, shift)) for shift in (0.0, 3.0, 6.0)]
     frames = fusable_subtrees(models[0])[0]
-    attach = int(setup.model.fused_i[0, 0])
+    attach = int(fused_rows(setup.model)[0, 0])
     fresh = [tabulate(m, frames, attach)[1] for m in models]
     monkeypatch.setattr(fused, "TABLE_CACHE_SIZE", 2)
     monkeypatch.setattr(fused, "_TABLE_CACHE", type(fused._TABLE_CACHE)())

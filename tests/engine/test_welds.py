@@ -28,7 +28,7 @@ from handspring.dynamics.forward import (
     rhs_outlined,
 )
 from handspring.engine.data import FR_COS, FR_SIN, FR_X, FR_Y, GEN_QDD, GEN_QFRC_TOTAL, make_data
-from handspring.engine.fused import FusedModel, plain_model
+from handspring.engine.fused import has_fused_subtrees, plain_model
 from handspring.engine.model import (
     FRAME_BODY,
     FRAME_BODY_COM_X,
@@ -39,6 +39,7 @@ from handspring.engine.model import (
     FRAME_COM_Y,
     FRAME_INERTIA,
     FRAME_MASS,
+    fused_rows,
 )
 from handspring.integrate.simulate import run
 from handspring.models.landing import landing_options, setup_landing
@@ -168,9 +169,9 @@ def _explicit_accelerations(model, y):
 @pytest.mark.parametrize("fused_tail", [False, True], ids=["welds", "fused subtree on a weld"])
 def test_accelerations_equal_the_explicit_equations(fused_tail):
     model, index = welded_chain(fused_tail)
-    assert isinstance(model, FusedModel) == fused_tail
+    assert has_fused_subtrees(model) == fused_tail
     if fused_tail:
-        assert model.fused_i[0, 0] == index.frames["c"]  # attached to a welded frame
+        assert fused_rows(model)[0, 0] == index.frames["c"]  # attached to a welded frame
     for y in _random_states(model, 2):
         solved, explicit = _explicit_accelerations(model, y)
         np.testing.assert_allclose(solved, explicit, rtol=1e-11, atol=1e-11 * np.abs(explicit).max())

@@ -1,16 +1,18 @@
 """Compile the kernels ahead of their first use, and know whether that has been done.
 
-numba compiles each kernel for each model type on its first call (two to three
-minutes on 2 cores from an empty cache, docs/performance.md) and keeps the
-result in the kernel cache (:func:`handspring.engine.jit.kernel_cache_dir`,
-one directory per kernel source). Each model *family* has its own types: the
-vault contact (a fused model), the vault match's batch of contacts, the
-landing, and the post-flight. Warming a
-family runs one small simulation of it, which compiles (or loads) every kernel
-that family's commands call, and leaves a marker file in the cache directory,
-so a later process knows without compiling. ``handspring warm-up`` warms them
-all (for cluster images and CI); a command that finds its family cold says so
-at once (:func:`handspring.cli.options.warm_kernels`).
+numba compiles each kernel on its first call (minutes on 2 cores from an empty
+cache, docs/performance.md) and keeps the result in the kernel cache
+(:func:`handspring.engine.jit.kernel_cache_dir`, one directory per kernel
+source). Every model has one type (:mod:`handspring.engine.model`), so the
+integrator and the output pass, nearly all of the compile, are shared by every
+model *family*: the vault contact, the vault match's batch of contacts, the
+landing and the post-flight; the first family compiles them, each family adds
+only its own small kernels. Warming a family runs one small simulation of it,
+which compiles (or loads) every kernel that family's commands call, and leaves
+a marker file in the cache directory, so a later process knows without
+compiling. ``handspring warm-up`` warms every family (for cluster images and
+CI); a command that finds its family cold says so at once
+(:func:`handspring.cli.options.warm_kernels`).
 """
 
 from __future__ import annotations
@@ -22,17 +24,16 @@ from handspring.engine.jit import kernel_cache_dir
 
 FAMILIES = ("vault", "vault-batch", "landing", "flight")
 MARKER = "warm-{}"
-# s, 2 cores, empty cache (benchmarks/bench_compile.py, docs/performance.md); the match's batch
-# reuses the vault's kernels and needs only its own loop once they are compiled
-TYPICAL_SECONDS = {"vault": 205, "vault-batch": 210, "landing": 110, "flight": 1}
-BATCH_AFTER_VAULT_S = 11
+# s, 2 cores, empty cache (a cold `simulate vault` as a whole process, bench_compile.py;
+# docs/performance.md): the shared kernels, then each family's own
+SHARED_SECONDS = 150
+OWN_SECONDS = {"vault": 1, "vault-batch": 11, "landing": 3, "flight": 1}
 
 
 def typical_seconds(families) -> float:
-    """About how long compiling ``families`` takes (s), in this order, on 2 cores."""
-    families = list(families)
-    vault_ready = is_warm("vault") or "vault" in families
-    return sum(BATCH_AFTER_VAULT_S if f == "vault-batch" and vault_ready else TYPICAL_SECONDS[f] for f in families)
+    """About how long compiling ``families`` takes (s), on 2 cores."""
+    shared = 0 if any(is_warm(f) for f in FAMILIES) else SHARED_SECONDS
+    return shared + sum(OWN_SECONDS[f] for f in families)
 
 
 def _marker(family: str) -> Path:

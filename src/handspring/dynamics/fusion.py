@@ -9,7 +9,7 @@ pieces split until every function matches at seven check points to
 largest of the nine, if that is more) or until halving no longer reduces a
 piece's error (``STALLED``: rounding noise), at most ``MAX_PIECES`` pieces;
 :func:`fuse_prescribed_subtrees`
-turns a Model into a :class:`~handspring.engine.fused.FusedModel`.
+fills a Model's fused-subtree tables.
 """
 
 from __future__ import annotations
@@ -45,7 +45,6 @@ from handspring.engine.fused import (
     FZ_MCDY,
     FZ_MCX,
     FZ_MCY,
-    FusedModel,
     plain_model,
 )
 from handspring.engine.model import (
@@ -58,9 +57,12 @@ from handspring.engine.model import (
     DRIVER_TYPE,
     FRAME_COM_X,
     FRAME_COM_Y,
+    FRAME_FUSED,
     FRAME_INERTIA,
+    FRAME_INTEGRATED,
     FRAME_MASS,
     FRAME_PARENT,
+    FRAME_SUBTREE,
     FRICTION_LOCK_COORD,
     FUSED_FUNCTIONS,
     Model,
@@ -296,7 +298,7 @@ def cached_tabulate(model: Model, frames, attach: int) -> tuple[np.ndarray, np.n
 
 def fuse_prescribed_subtrees(model: Model):
     """``model`` with every fusable subtree (:func:`fusable_subtrees`) integrated as one body
-    (a :class:`FusedModel`), or ``model`` itself if there is none."""
+    (frame_i's fused columns), or ``model`` itself if there is none."""
     subtrees = fusable_subtrees(model)
     if not subtrees:
         return model
@@ -315,6 +317,11 @@ def fuse_prescribed_subtrees(model: Model):
         coefs_all.append(block)
         n_breaks += breaks.size
         n_coefs += block.shape[0]
-    base = model._replace(pp_breaks=np.concatenate(breaks_all), pp_coefs=np.ascontiguousarray(np.concatenate(coefs_all)))
-    return FusedModel(*base, frame_fused=frame_fused, fused_i=np.array(rows, np.int64),
-                      integrated_frames=np.flatnonzero(frame_fused < 0).astype(np.int64))
+    integrated = np.flatnonzero(frame_fused < 0)
+    frame_i = model.frame_i.copy()
+    frame_i[:, FRAME_FUSED] = frame_fused
+    frame_i[:, FRAME_INTEGRATED] = -1
+    frame_i[: integrated.size, FRAME_INTEGRATED] = integrated
+    frame_i[: len(rows), FRAME_SUBTREE:] = rows
+    return model._replace(pp_breaks=np.concatenate(breaks_all), pp_coefs=np.ascontiguousarray(np.concatenate(coefs_all)),
+                          frame_i=frame_i, n_integrated=int(integrated.size), n_fused=len(rows))

@@ -29,19 +29,17 @@ right-hand side reads nine polynomials instead of the subtree's drivers,
 frame kinematics and articulated-body terms. The output pass (histories,
 joint torques and reactions) runs on the full tree (:func:`plain_model`).
 
-This module holds what the kernels need: the :class:`FusedModel` type (the
-Model's fields and three more), a type of its own, and the hooks the
-kinematics and the articulated-body solve ask, which numba resolves by type,
-so for a plain Model they compile to nothing and its kernels are the same as
-without fused subtrees.
+This module holds what the kernels need: the hooks the kinematics and the
+articulated-body solve ask. The subtrees live in the Model's own tables
+(frame_i's ``FRAME_FUSED``, ``FRAME_INTEGRATED`` and ``FRAME_SUBTREE`` columns,
+``n_integrated``, ``n_fused``; none for a model without any), so every model has one type
+and each kernel compiles once for all of them; a model without fused subtrees
+pays a predicted branch per hook and two empty loops per right-hand side.
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
-from numba.extending import overload
 
 from handspring.engine.data import (
     AB_I00,
@@ -64,6 +62,9 @@ from handspring.engine.data import (
 from handspring.engine.jit import kernel
 from handspring.engine.model import (
     FRAME_BODY,
+    FRAME_FUSED,
+    FRAME_INTEGRATED,
+    FRAME_SUBTREE,
     FUSED_ATTACH,
     FUSED_BREAK_ADR,
     FUSED_COEF_ADR,
@@ -71,6 +72,7 @@ from handspring.engine.model import (
     FUSED_PIECES,
     FUSED_ROOT,
     Model,
+    without_fused_subtrees,
 )
 from handspring.engine.ppoly import ppoly_find_interval
 
@@ -79,116 +81,72 @@ FZ_MASS = FUSED_FUNCTIONS  # the last value: the subtree's total mass (kg)
 TIME_TOL = 1e-9  # s, as the drivers' range check
 
 
-# A Model with fused subtrees: every Model field (kept in step with Model by construction), then
-# frame_fused ((nf,) int: the subtree holding frame k, or -1), fused_i ((nz, 5) int: FUSED_*
-# columns) and integrated_frames ((ni,) int: the frames outside every fused subtree, ascending;
-# the right-hand side's loops visit only these). The tables live in pp_breaks and pp_coefs: at
-# the coefficient address a row with the total mass (kg) in column 0, then 9 rows per piece
-# (ascending powers of t - piece start). A type of its own, so numba compiles the fused kernels
-# apart from the plain ones.
-FusedModel = NamedTuple("FusedModel", [*Model.__annotations__.items(), ("frame_fused", np.ndarray),
-                                       ("fused_i", np.ndarray), ("integrated_frames", np.ndarray)])
+def plain_model(model: Model) -> Model:
+    """The model with every frame integrated (its fused subtrees dropped)."""
+    return model if model.n_fused == 0 else without_fused_subtrees(model)
 
 
-def plain_model(model):
-    """The model with every frame integrated (a FusedModel's Model fields; a Model as it is)."""
-    return Model(*model[: len(Model._fields)]) if isinstance(model, FusedModel) else model
+def has_fused_subtrees(model: Model) -> bool:
+    """Whether any subtree of ``model`` is integrated as one body."""
+    return model.n_fused > 0
 
 
-def fused_frames(model) -> np.ndarray:
-    """(nf,) bool: the frames of the model's fused subtrees (none for a plain Model)."""
-    if isinstance(model, FusedModel):
-        return model.frame_fused >= 0
-    return np.zeros(model.n_frame, bool)
+def fused_frames(model: Model) -> np.ndarray:
+    """(nf,) bool: the frames of the model's fused subtrees."""
+    return model.frame_i[:, FRAME_FUSED] >= 0
 
 
-def _is_fused_type(model) -> bool:
-    return getattr(model, "instance_class", None) is FusedModel
+# The hooks. They test first whether the model has fused subtrees at all, a branch the
+# processor predicts, so a model without any (the landing) does not read the tables. The two
+# loop hooks (integrated_count, integrated_frame) are ordinary kernels, not inlined at numba's
+# IR level: so inlined, integrated_count makes the articulated-body solve ignore stiction
+# locks (numba 0.68.1); as calls, LLVM inlines them just the same.
 
 
-# The hooks. Plain Python bodies serve NUMBA_DISABLE_JIT; compiled callers get the
-# overloads, which for a plain Model return constants (folded away). The two loop hooks
-# (integrated_count, integrated_frame) are ordinary overloads, not inline="always": inlined at
-# the IR level, integrated_count makes the articulated-body solve ignore stiction locks (numba
-# 0.68.1); as calls, LLVM inlines them just the same.
-
-
+@kernel(inline=True)
 def fused_frame(model, k):
     """Whether frame k belongs to a fused subtree."""
-    return isinstance(model, FusedModel) and model.frame_fused[k] >= 0
+    return model.n_fused > 0 and model.frame_i[k, FRAME_FUSED] >= 0
 
 
-@overload(fused_frame, inline="always")
-def _fused_frame(model, k):
-    if not _is_fused_type(model):
-        return lambda model, k: False
-    return lambda model, k: model.frame_fused[k] >= 0
-
-
+@kernel
 def integrated_count(model):
-    """Number of frames the right-hand side computes: those outside the fused subtrees (all
-    of a plain Model's). Loop ``for i in range(integrated_count(model))`` with
-    ``k = integrated_frame(model, i)`` visits them in frame order, parents first."""
-    return model.integrated_frames.shape[0] if isinstance(model, FusedModel) else model.n_frame
+    """Number of frames the right-hand side computes: those outside the fused subtrees. Loop
+    ``for i in range(integrated_count(model))`` with ``k = integrated_frame(model, i)``
+    visits them in frame order, parents first."""
+    return model.n_integrated
 
 
-@overload(integrated_count)
-def _integrated_count(model):
-    if not _is_fused_type(model):
-        return lambda model: model.n_frame
-    return lambda model: model.integrated_frames.shape[0]
-
-
+@kernel
 def integrated_frame(model, position):
-    """The frame at ``position`` among those outside the fused subtrees (a plain Model's
-    frame ``position``)."""
-    return model.integrated_frames[position] if isinstance(model, FusedModel) else position
+    """The frame at ``position`` among those outside the fused subtrees."""
+    return model.frame_i[position, FRAME_INTEGRATED] if model.n_fused > 0 else position
 
 
-@overload(integrated_frame)
-def _integrated_frame(model, position):
-    if not _is_fused_type(model):
-        return lambda model, position: position
-    return lambda model, position: model.integrated_frames[position]
-
-
+@kernel(inline=True)
 def fused_update(model, data, t):
     """Evaluate the subtrees' tables at t (s) into the rows z of ``data.mats[0]`` (scratch of
     the mass matrix, which the integration does not use). Returns the root frame of a
     subtree whose table does not cover t, else -1."""
-    return _fused_values(model, data, t) if isinstance(model, FusedModel) else -1
+    return _fused_values(model, data, t)
 
 
-@overload(fused_update, inline="always")
-def _fused_update(model, data, t):
-    if not _is_fused_type(model):
-        return lambda model, data, t: -1
-    return lambda model, data, t: _fused_values(model, data, t)
-
-
+@kernel(inline=True)
 def fused_add_bodies(model, data, with_bias):
     """Add each fused subtree to its attachment frame's rows of ``data.aba``."""
-    if isinstance(model, FusedModel):
-        _add_fused_bodies(model, data, with_bias)
-
-
-@overload(fused_add_bodies, inline="always")
-def _fused_add_bodies(model, data, with_bias):
-    if not _is_fused_type(model):
-        return lambda model, data, with_bias: None
-    return lambda model, data, with_bias: _add_fused_bodies(model, data, with_bias)
+    _add_fused_bodies(model, data, with_bias)
 
 
 @kernel(inline=True)
 def _fused_values(model, data, t):
     values = data.mats[0]
-    for z in range(model.fused_i.shape[0]):
-        b0 = model.fused_i[z, FUSED_BREAK_ADR]
-        n = model.fused_i[z, FUSED_PIECES]
-        c0 = model.fused_i[z, FUSED_COEF_ADR]
+    for z in range(model.n_fused):
+        b0 = model.frame_i[z, FRAME_SUBTREE + FUSED_BREAK_ADR]
+        n = model.frame_i[z, FRAME_SUBTREE + FUSED_PIECES]
+        c0 = model.frame_i[z, FRAME_SUBTREE + FUSED_COEF_ADR]
         breaks = model.pp_breaks[b0 : b0 + n + 1]
         if t < breaks[0] - TIME_TOL or t > breaks[n] + TIME_TOL:
-            return model.fused_i[z, FUSED_ROOT]
+            return model.frame_i[z, FRAME_SUBTREE + FUSED_ROOT]
         i = ppoly_find_interval(breaks, t)
         dt = t - breaks[i]
         row = c0 + 1 + FUSED_FUNCTIONS * i
@@ -206,8 +164,8 @@ def _add_fused_bodies(model, data, with_bias):
     (the frame itself unless it is welded to its parent, :mod:`handspring.engine.welds`)."""
     ab = data.aba
     fr = data.frame
-    for z in range(model.fused_i.shape[0]):
-        p = model.fused_i[z, FUSED_ATTACH]
+    for z in range(model.n_fused):
+        p = model.frame_i[z, FRAME_SUBTREE + FUSED_ATTACH]
         b = model.frame_i[p, FRAME_BODY]
         if b < 0:  # attached to a frame welded to the world: its wrench goes to the world
             continue

@@ -48,6 +48,7 @@ from handspring.engine.model import (
     JOINT_REVOLUTE,
     PSPRING_FRAME_A,
     PSPRING_FRAME_B,
+    fused_rows,
 )
 
 
@@ -94,7 +95,7 @@ def mark_planar_groups(model, fused_frames=None):
         p = int(model.frame_i[k, FRAME_PARENT])
         if p >= 0:
             children[p].append(k)
-    attached = {int(z[FUSED_ATTACH]) for z in getattr(model, "fused_i", np.zeros((0, 5), np.int64))}
+    attached = {int(z[FUSED_ATTACH]) for z in fused_rows(model)}
     forced = _forced_frames(model)
     frame_i = model.frame_i.copy()
     frame_i[:, FRAME_GROUP] = -1

@@ -30,7 +30,7 @@ __all__ = [
     "TwoStateFriction", "compile_model",
 ]
 
-# numba's own pedantic IR check (it asks to be reported) flags the small overloads the kernels
+# numba's own pedantic IR check (it asks to be reported) flags the small kernels the others
 # inline, the fused-subtree hooks of engine/fused.py, while it compiles them; the compiled code
 # is right (tests/dynamics/test_fusion.py). It names the kernel's file, not a module, so the
 # category is ignored as a whole, here, where every model is built before its kernels compile.

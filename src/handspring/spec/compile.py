@@ -215,8 +215,8 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
 
     ``fuse``: integrate every subtree whose joints are all prescribed and on which no force
     element acts as one body read from tables of time (:mod:`handspring.engine.fused`: the
-    same motion, each tabulated quantity within 1e-11, a cheaper right-hand side; the model
-    is then a ``FusedModel``). ``False`` keeps every frame in the integration."""
+    same motion, each tabulated quantity within 1e-11, a cheaper right-hand side). ``False``
+    keeps every frame in the integration."""
     src = spec.source
     _check_finite(src, "gravity", spec.gravity)
     frames = _expand_joints(spec)
@@ -247,8 +247,9 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
          for f, b, v in zip(frames, bodies, driver_value)],
         float,
     ).reshape(n, 14)
-    frame_i = np.stack([parent, np.array([f.kind for f in frames], np.int64), free_index, np.arange(n),
-                        np.full(n, -1, np.int64)], axis=1)
+    frame_i = np.full((n, m.FRAME_COLUMNS), -1, np.int64)
+    frame_i[:, m.FRAME_PARENT], frame_i[:, m.FRAME_JOINT], frame_i[:, m.FRAME_FREE_INDEX] = parent, [f.kind for f in frames], free_index
+    frame_i[:, m.FRAME_BODY] = frame_i[:, m.FRAME_INTEGRATED] = np.arange(n)
     chains = []
     for k in range(n):
         chain = [k]
@@ -261,7 +262,8 @@ def compile_model(spec: ModelSpec, fuse: bool = True) -> tuple[m.Model, ModelInd
         ancestors[k, : len(chain)] = chain
     model = m.Model(
         n_frame=n, n_free=len(free), n_contact=len(contact_names), n_friction=len(spec.frictions),
-        n_spring=len(spec.springs), n_point_spring=len(spec.point_springs), n_actuator=len(spec.actuators), gravity=np.array(spec.gravity, float),
+        n_spring=len(spec.springs), n_point_spring=len(spec.point_springs), n_actuator=len(spec.actuators),
+        n_integrated=n, n_fused=0, gravity=np.array(spec.gravity, float),
         frame_i=np.ascontiguousarray(frame_i, np.int64), frame_f=frame_f,
         free_coord=np.array(free, np.int64), frame_ancestors=ancestors, frame_depth=depth, **drv, **springs, **contacts, **frictions,
     )
