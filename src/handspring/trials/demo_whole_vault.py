@@ -153,7 +153,9 @@ def _pose(contact, flight, t, rng) -> dict:
             for key, (v, sd) in series.items()}
 
 
-def _flight_outcome(contact, flight, rng) -> dict:
+def _flight_outcome(flight, rng) -> dict:
+    """Flight time (± one camera frame), the trunk's rotation in the air and the CoM velocity at the
+    mat touchdown, as measured."""
     v = flight.histories.com[-1, 2:]
     return {"flight_time": flight.duration_s + FLIGHT_NOISE["time_s"] * rng.uniform(-1.0, 1.0),
             "flight_rotation": math.radians(flight.rotation_deg + rng.normal(0.0, FLIGHT_NOISE["rotation_deg"])),
@@ -167,7 +169,7 @@ def make_demo(rng) -> tuple[VaultTrial, LandingTrial]:
     t = np.asarray(clean.time)
     noisy = {j: v + rng.normal(0.0, math.radians(NOISE["angle_deg"]), v.size) for j, v in clean.joint_angles.items()}
     contact_part = demo_vault.measured_trial(NAME, contact, clean, rng)
-    outcome = contact_part.measured.model_dump() | _flight_outcome(contact, flight, rng)
+    outcome = contact_part.measured.model_dump() | _flight_outcome(flight, rng)
     histories = {k: v for k, v in contact_part.measured_histories.items() if k in ("shoulder_displacement",
                  "table_angle", "fingertip_tangential")}
     trial = VaultTrial(
