@@ -43,6 +43,7 @@ from handspring.engine.data import FR_ANGLE, FR_SIN, FR_Y, make_data
 from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import mode_size, state_size
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
+from handspring.models.landing import both_legs_end_stop
 from handspring.models.vault import DEFAULT_SMOOTHING_DEG, torque_actuator
 from handspring.models.vault_gymnast import (
     GYMNAST_BODIES,
@@ -53,7 +54,6 @@ from handspring.models.vault_gymnast import (
 )
 from handspring.spec import (
     Constant,
-    CoordinateLimit,
     FunctionOf,
     ModelSpec,
     PointContact,
@@ -88,6 +88,7 @@ class FlightSetup:
     data_end: float = math.inf  # s: the last sample of the trial kinematics the joints follow
     trial_name: str = ""  # the trial whose kinematics the joints follow, if any
     max_step_s: float = math.inf  # s: the step limit those kinematics need (their sample interval)
+    geometry: dict = field(default_factory=dict, repr=False)  # segment_geometry of the gymnast
 
 
 @dataclass
@@ -166,6 +167,11 @@ def ballistic_flight_time(takeoff: dict, params) -> float:
     return (vy + math.sqrt(max(vy * vy + 2 * 9.81 * drop, 0.0))) / 9.81
 
 
+def preparation_breaks(preparation: LandingPreparation, takeoff_time: float, flight_time: float) -> tuple:
+    """(start, end) times (s) of the preparation's smooth step."""
+    return tuple(takeoff_time + f * flight_time for f in (preparation.start, preparation.end))
+
+
 def joint_motions(held: dict[str, float], drive=None, takeoff_time: float = 0.0,
                   flight_time: float = 1.0) -> dict[str, object]:
     """{coordinate: Constant | TimeFunction} of the flight's prescribed joints (vault tree
@@ -174,7 +180,7 @@ def joint_motions(held: dict[str, float], drive=None, takeoff_time: float = 0.0,
     ``takeoff_time``, or the trial's angles (:class:`RecordedFlight`)."""
     motions = {joint: Constant(held[joint]) for joint in LOCKED}
     if isinstance(drive, LandingPreparation):
-        t0, t1 = (takeoff_time + f * flight_time for f in (drive.start, drive.end))
+        t0, t1 = preparation_breaks(drive, takeoff_time, flight_time)
         far = takeoff_time + MAX_FLIGHT_S + 1.0
         # vault tree coordinates: knee q = θ_K - 180°, hip q = 180° - θ_H (landing convention)
         targets = {"knee": math.radians(drive.knee_deg - 180.0), "hip": math.radians(180.0 - drive.hip_deg)}
@@ -208,10 +214,8 @@ def build_flight_spec(params, motions: dict, held: dict[str, float], torques: Fl
             spec.prescribe(joint, motion)
     for joint, drive in driven.items():
         spec.add(torque_actuator(joint, drive))
-        if joint in (torques.end_stops or {}):
-            c = torques.end_stops[joint]
-            spec.add(CoordinateLimit(f"{joint}_limit", joint, k1=2.0 * c.k1, k2=c.k2, k3=2.0 * c.k3, k4=c.k4,
-                                     lower=c.lower, upper=c.upper))
+        if joint in torques.end_stops:
+            spec.add(both_legs_end_stop(joint, torques.end_stops[joint]))
     for dependent, (joint, b, c) in dependent_tables(spec, params.gymnast).items():
         spec.prescribe(dependent, Constant(held[dependent]) if joint in driven else FunctionOf(joint, b, c))
     return spec
@@ -247,8 +251,7 @@ def setup_flight(vault_result, params, preparation=None, torques: FlightTorques 
     takeoff = vault_result.takeoff
     t0, flight_time = float(takeoff["time"]), ballistic_flight_time(takeoff, params)
     spec = build_flight_spec(params, joint_motions(held, preparation, t0, flight_time), held, torques)
-    breaks = () if not isinstance(preparation, LandingPreparation) else tuple(
-        t0 + f * flight_time for f in (preparation.start, preparation.end))
+    breaks = preparation_breaks(preparation, t0, flight_time) if isinstance(preparation, LandingPreparation) else ()
     model, index = compile_model(spec)
     frames = np.array([index.frames[b] for b in GYMNAST_BODIES], np.int64)
     y = np.zeros(state_size(model))
@@ -260,9 +263,10 @@ def setup_flight(vault_result, params, preparation=None, torques: FlightTorques 
         y[index.free_column(joint)] = final.q[0, vindex.coord(joint)]
         y[model.n_free + index.free_column(joint)] = final.qd[0, vindex.coord(joint)]
     _set_root_velocity(model, index, frames, t0, y, [*takeoff["com_velocity"], takeoff["angular_momentum"]])
-    shank = segment_geometry(params.gymnast)["segments"]["shanks"].length
+    geometry = segment_geometry(params.gymnast)
     setup = FlightSetup(model, index, frames, y, np.zeros(mode_size(model), np.int64), t0,
-                        ANKLE_HEIGHT * params.gymnast.height, shank, params, breaks)
+                        ANKLE_HEIGHT * params.gymnast.height, geometry["segments"]["shanks"].length, params, breaks,
+                        geometry=geometry)
     if isinstance(preparation, RecordedFlight):
         time_s = np.asarray(preparation.trial.time)
         setup.data_end, setup.trial_name = float(time_s[-1]), preparation.trial.name

@@ -54,7 +54,6 @@ from handspring.models.flight import (
 from handspring.models.landing import landing_kinematics, setup_landing, simulate_landing, touchdown_state
 from handspring.models.landing_parameters import LandingParameters
 from handspring.models.vault import simulate_vault
-from handspring.models.vault_gymnast import segment_geometry
 
 LANDING_VAULT = "forward"  # a handspring front vault lands facing the direction of travel
 
@@ -105,7 +104,7 @@ def posture_at(setup, t: float, y) -> dict[str, float]:
         f = data.frame[setup.index.frames[body]]
         return origin(body) + distance * np.array([f[FR_COS], f[FR_SIN]])
 
-    geo = segment_geometry(setup.params.gymnast)
+    geo = setup.geometry
     seg = geo["segments"]
     hip, knee = origin("thighs"), origin("shanks")
     ankle = along("shanks", seg["shanks"].length)

@@ -215,12 +215,20 @@ def _pose_histories(truth, t, rng) -> dict:
     """The recorded pose: trunk angle θ_OR (rad) and CoM position (m) at the samples ``t``
     (s) from the truth's initial instant to its take-off (NaN elsewhere), with noise."""
     h = truth.histories
-    inside = (t >= h.t[0]) & (t <= truth.takeoff["time"])
-    trunk = np.unwrap(h.frame_angle[:, truth.index.frames["upper_trunk"]] + math.pi)
+    return pose_series(h.t, h.frame_angle[:, truth.index.frames["upper_trunk"]] + math.pi, h.com, t,
+                       truth.takeoff["time"], rng)
+
+
+def pose_series(times, trunk, com, t, t_end: float, rng) -> dict:
+    """The recorded pose of a simulation sampled at ``times`` (s): its trunk angle θ_OR (rad,
+    unwrapped, starting in (-π, π]) and CoM (``com[:, :2]``, m), at the samples ``t`` (s) from
+    ``times[0]`` to ``t_end`` (NaN elsewhere), with the demos' noise drawn from ``rng``."""
+    inside = (t >= times[0]) & (t <= t_end)
+    trunk = np.unwrap(trunk)
     trunk += wrap_angle(float(trunk[0])) - trunk[0]
     series = {"trunk_angle": (trunk, math.radians(NOISE["trunk_deg"])),
-              "com_x": (h.com[:, 0], NOISE["com_m"]), "com_y": (h.com[:, 1], NOISE["com_m"])}
-    return {key: np.where(inside, np.interp(t, h.t, v) + rng.normal(0.0, sd, t.size), np.nan)
+              "com_x": (com[:, 0], NOISE["com_m"]), "com_y": (com[:, 1], NOISE["com_m"])}
+    return {key: np.where(inside, np.interp(t, times, v) + rng.normal(0.0, sd, t.size), np.nan)
             for key, (v, sd) in series.items()}
 
 

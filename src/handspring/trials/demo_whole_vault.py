@@ -43,7 +43,7 @@ from handspring.integrate.simulate import SimulationOptions
 from handspring.models.flight import RecordedFlight, ballistic_flight_time, simulate_flight
 from handspring.models.landing import simulate_landing
 from handspring.models.landing_parameters import default_landing_parameters
-from handspring.models.vault import SkinCompliance, setup_vault, simulate_vault, wrap_angle
+from handspring.models.vault import SkinCompliance, setup_vault, simulate_vault
 from handspring.models.vault_parameters import default_parameters
 from handspring.models.whole_vault import LANDING_VAULT, landing_touchdown
 from handspring.subject.demo_subject import DEMO_SUBJECT, resolve_subject
@@ -142,15 +142,8 @@ def _pose(contact, flight, t, rng) -> dict:
     trunk_f = hf.frame_angle[:, flight.setup.index.frames["upper_trunk"]] + math.pi
     times = np.concatenate([hc.t, hf.t])
     order = np.argsort(times, kind="stable")
-    times = times[order]
-    trunk = np.unwrap(np.concatenate([trunk_c, trunk_f])[order])
-    trunk += wrap_angle(float(trunk[0])) - trunk[0]
-    com = np.concatenate([hc.com, hf.com])[order]
-    inside = (t >= hc.t[0]) & (t <= flight.touchdown_time)
-    series = {"trunk_angle": (trunk, math.radians(NOISE["trunk_deg"])),
-              "com_x": (com[:, 0], NOISE["com_m"]), "com_y": (com[:, 1], NOISE["com_m"])}
-    return {key: np.where(inside, np.interp(t, times, v) + rng.normal(0.0, sd, t.size), np.nan)
-            for key, (v, sd) in series.items()}
+    return demo_vault.pose_series(times[order], np.concatenate([trunk_c, trunk_f])[order],
+                                  np.concatenate([hc.com, hf.com])[order], t, flight.touchdown_time, rng)
 
 
 def _flight_outcome(flight, rng) -> dict:
