@@ -12,11 +12,14 @@ prepared model and start state (models built once, as an optimiser would):
 
 side by side in ``--repeat`` rounds after a warm-up; medians, ratios, steps and
 RHS per phase, their sum, and ``simulate_whole_vault`` end to end (which
-builds the flight and landing models on every call).
+builds the flight and landing models on every call). ``--stiffness``: the
+landing's largest Jacobian eigenvalue at a few instants, DP5's stable step
+for it, and the state whose own (diagonal) entry is closest to it.
 
 Usage::
 
-    python benchmarks/bench_whole_vault.py [--repeat 10] [--trial demo:vault-L1] [--landing-model 3] [--json F]
+    python benchmarks/bench_whole_vault.py [--repeat 10] [--trial demo:vault-L1] [--landing-model 3] [--stiffness]
+        [--json F]
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ from handspring.subject.subject_file import apply_to_landing, apply_to_vault
 from handspring.trials.vault_trial import load_vault_trial, resolve_trial
 
 BACKENDS = ("compiled", "DOP853", "RK45")
+STIFFNESS_TIMES = (0.002, 0.02, 0.04, 0.06, 0.08, 0.098)  # s after the mat touchdown
 
 
 def _runner(backend: str):
@@ -93,14 +97,39 @@ def time_phase(pieces, y0, backend: str) -> tuple[float, int, int]:
     return time.perf_counter() - start, steps, rhs
 
 
+def landing_stiffness(prepared) -> list[dict]:
+    """The landing's largest eigenvalue (1/s) at :data:`STIFFNESS_TIMES` and its nearest diagonal state."""
+    from bench_landing import jacobian  # the sibling script (its directory is on sys.path)
+
+    from handspring.engine.data import make_data
+
+    model, y0, mode0, t0, t_end, options, index = prepared["landing"][0]
+    traj = run(model, y0, mode0, t0, t_end, options, index=index, t_out=np.array(STIFFNESS_TIMES))
+    names = [f"q {c}" for c in index.free] + [f"qd {c}" for c in index.free] + list(index.aux)
+    data = make_data(model)
+    rows = []
+    for t, y, mode in zip(traj.t, traj.y, traj.mode):
+        jac = jacobian(model, data, float(t), y.copy(), mode.copy())
+        w = np.linalg.eigvals(jac)
+        top = complex(w[int(np.argmax(np.abs(w)))])
+        diagonal = int(np.argmin(np.abs(np.diag(jac) - top.real)))
+        rows.append({"t_s": float(t), "abs": abs(top), "dp5_stable_step_ms": 1e3 * 3.3 / abs(top),
+                     "nearest_diagonal": names[diagonal], "diagonal": float(jac[diagonal, diagonal])})
+        print(f"landing t={t:.3f} s |lambda|={abs(top):8.0f} 1/s  DP5 h <= {rows[-1]['dp5_stable_step_ms']:.3f} ms"
+              f"  diagonal {names[diagonal]} = {jac[diagonal, diagonal]:.0f}")
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=10)
     ap.add_argument("--trial", default="demo:vault-L1")
     ap.add_argument("--landing-model", type=int, default=3)
+    ap.add_argument("--stiffness", action="store_true")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
     prepared = phases(args.trial, args.landing_model)
+    stiffness = landing_stiffness(prepared) if args.stiffness else None
     names = ("contact", "flight", "landing")
     times = {(p, b): [] for p in names for b in BACKENDS}
     counts = {}
@@ -132,7 +161,7 @@ def main(argv=None) -> int:
     print(f"simulate_whole_vault end to end (building the flight and landing models): {e2e:.1f} ms")
     if args.json:
         args.json.write_text(json.dumps({"trial": args.trial, "landing_model": args.landing_model, "rows": rows,
-                                         "end_to_end_ms": e2e}, indent=2))
+                                         "end_to_end_ms": e2e, "landing_stiffness": stiffness}, indent=2))
     return 0
 
 

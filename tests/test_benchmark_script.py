@@ -75,12 +75,14 @@ def test_revisions_benchmark_compares_a_checkout_with_itself(tmp_path):
 
 
 def test_whole_vault_benchmark_runs(tmp_path):
-    """`benchmarks/bench_whole_vault.py --repeat 1 --json`: a row per phase and backend and the total;
-    RK45 is the compiled integrator's Dormand-Prince pair, so their contact and flight steps agree
-    within 2 %."""
+    """`benchmarks/bench_whole_vault.py --repeat 1 --stiffness --json`: a row per phase and backend
+    and the total; RK45 is the compiled integrator's Dormand-Prince pair, so their contact and
+    flight steps agree within 2 %. The landing's stiffest mode (|λ| > 5 000 1/s, DP5's step
+    below 0.7 ms) is a shoulder contractile element's own rate: its diagonal Jacobian entry
+    within 1 % of the eigenvalue."""
     out = tmp_path / "bench.json"
     subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_whole_vault.py"), "--repeat", "1",
-                    "--json", str(out)], check=True, capture_output=True, text=True, timeout=900)
+                    "--stiffness", "--json", str(out)], check=True, capture_output=True, text=True, timeout=900)
     data = json.loads(out.read_text())
     rows = {(r["phase"], r["backend"]): r for r in data["rows"]}
     assert set(rows) == {(p, b) for p in ("contact", "flight", "landing", "total") for b in ("compiled", "DOP853", "RK45")}
@@ -88,6 +90,10 @@ def test_whole_vault_benchmark_runs(tmp_path):
         compiled, rk45 = rows[phase, "compiled"]["steps"], rows[phase, "RK45"]["steps"]
         assert abs(compiled - rk45) <= 0.02 * compiled + 1
     assert data["end_to_end_ms"] > 0
+    for row in data["landing_stiffness"]:
+        assert row["abs"] > 5000.0 and row["dp5_stable_step_ms"] < 0.7
+        assert row["nearest_diagonal"].startswith("shoulder.") and row["nearest_diagonal"].endswith("_ce")
+        assert abs(abs(row["diagonal"]) - row["abs"]) < 0.01 * row["abs"]
 
 
 def test_startup_benchmark_times_the_commands_and_the_stages(tmp_path):

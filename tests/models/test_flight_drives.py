@@ -97,7 +97,7 @@ def test_torque_driven_joints_in_the_air_keep_momentum(gymnast, trial):
     vault, strength = gymnast
     drives = torque_drives(constant_technique(["knee"], trial.initial.time), strength)
     contact = simulate_vault(trial, vault, setup=setup_vault(trial, vault, torque_driven=drives))
-    flight = simulate_flight(contact, vault, torques=FlightTorques(drives, {"knee": strength.joint_limits.knee}))
+    flight = simulate_flight(contact, vault, torques=FlightTorques(drives))
     _momentum_and_parabola_hold(flight, contact.takeoff)
     knee = flight.setup.index.coord("knee")
     assert flight.histories.qd[0, knee] == pytest.approx(contact.takeoff_sample.qd[0, contact.index.coord("knee")])

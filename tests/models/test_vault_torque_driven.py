@@ -4,12 +4,13 @@ generators; everything else follows the trial."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from handspring.actuators.torque_generator import max_voluntary_torque
+from handspring.actuators.torque_generator import TG_PARAMETERS, max_voluntary_torque
 from handspring.common.errors import InputError
 from handspring.engine.kinematics import group_momentum
 from handspring.models.landing_parameters import default_landing_parameters
@@ -101,3 +102,27 @@ def test_unknown_joint_is_refused(trial):
     """Only the four recorded joints can be torque-driven."""
     with pytest.raises(InputError, match="elbow"):
         build_spec(trial, default_parameters("two-state"), torque_driven={"elbow": drive("knee")})
+
+
+def test_a_torque_driven_hip_is_held_by_its_end_stop(trial):
+    """Hip extensors and flexors held at 0.3 throw the legs back over the hips on the table:
+    without an end stop the hip hyperextends about 80° (a < -75°, a = the vault tree
+    coordinate, Anderson & Pandy's hip angle); with the landing parameters' stop (lower
+    -40°, both legs: τ = 2·k3·exp(k4·(a - lower))) the hyperextension stays below 60°,
+    where the stop's torque exceeds what both hip flexors can give (2 × 0.3 × T_max)."""
+    from handspring.models.vault_technique import constant_technique, torque_drives
+
+    params = default_parameters("two-state")
+    stopped = torque_drives(constant_technique(["hip"], trial.initial.time), STRENGTH)["hip"]
+    limit = STRENGTH.joint_limits.hip
+    assert stopped.end_stop == limit
+    lowest = {}
+    for name, drive in (("stopped", stopped), ("free", dataclasses.replace(stopped, end_stop=None))):
+        setup = setup_vault(trial, params, torque_driven={"hip": drive})
+        result = simulate_vault(trial, params, setup=setup)
+        lowest[name] = float(result.histories.q[:, setup.index.coord("hip")].min())
+    assert lowest["free"] < math.radians(-75.0)
+    assert limit.lower - math.radians(20.0) < lowest["stopped"] < limit.lower
+    stop_torque = 2.0 * limit.k3 * math.exp(limit.k4 * (lowest["stopped"] - limit.lower))
+    t_max = STRENGTH.torque_generator_row("hip", "flexor")[TG_PARAMETERS.index("Tmax")]
+    assert stop_torque > 2.0 * 0.3 * t_max

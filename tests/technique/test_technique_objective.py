@@ -129,12 +129,13 @@ def test_extrapolated_com_is_hofs(recorded):
 def test_the_recorded_vault_lands_held_and_an_over_rotated_one_does_not(goal, recorded):
     """demo:vault-L1's angle-driven whole vault is a held landing (XCoM within 5 cm of the
     feet, trunk 29° back at touchdown, Table A7: 19.6°); the constant technique with the
-    hip flexors off rotates far more and breaks both criteria."""
+    hip extensors nearly off (0.1) and the flexors at 0.6 rotates about 65° more and
+    breaks both criteria."""
     held = goal.assess(recorded)
     assert held["feasible"], held["violations"]
     assert held["trunk_touchdown_deg"] == pytest.approx(TRUNK_TOUCHDOWN_DEG, abs=15.0)
-    over = goal.components(technique_vector(goal.space, constant_technique(["hip"], 0.0, (0.9, 0.6))))
-    assert over["rotation"] > held["rotation"] + 100.0
+    over = goal.components(technique_vector(goal.space, constant_technique(["hip"], 0.0, (0.1, 0.6))))
+    assert over["rotation"] > held["rotation"] + 50.0
     assert not over["feasible"] and {"balance", "trunk"} <= set(over["violations"])
     assert INFEASIBLE_SCORE < over["score"] < FAILED_SCORE
 

@@ -308,7 +308,7 @@ def simulate_whole_vault_cmd(
                              "--technique)")
         result = simulate_whole_vault(t, vault, landing, landing_model, acts, contact_setup=contact_setup,
                                       preparation=_flight_drive(flight, t, preparation, technique),
-                                      torques=_flight_torques(drives, landing) if flight_torque else None)
+                                      torques=_flight_torques(drives) if flight_torque else None)
         result.subject = f"{person.subject.name} ({person.subject.data_origin})"
         result.comparison = _whole_vault_comparison(result, t, trial)
     if save is not None or plot is not None:
@@ -352,12 +352,11 @@ def _flight_drive(choice: str, trial, preparation, technique_file):
     return None if choice == "locked" else preparation or LandingPreparation()
 
 
-def _flight_torques(drives: dict, strength):
-    """The contact's torque drives kept in the air, with the landing model's hip and knee end stops."""
+def _flight_torques(drives: dict):
+    """The contact's torque drives (with their end stops) kept in the air."""
     from handspring.models.flight import FlightTorques
 
-    stops = {j: getattr(strength.joint_limits, j) for j in drives if j in ("hip", "knee")}
-    return FlightTorques(drives, stops)
+    return FlightTorques(drives)
 
 
 def _whole_vault_comparison(result, trial, spec: str) -> dict | None:

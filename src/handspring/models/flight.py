@@ -43,8 +43,7 @@ from handspring.engine.data import FR_ANGLE, FR_SIN, FR_Y, make_data
 from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import mode_size, state_size
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
-from handspring.models.landing import both_legs_end_stop
-from handspring.models.vault import DEFAULT_SMOOTHING_DEG, torque_actuator
+from handspring.models.vault import DEFAULT_SMOOTHING_DEG, torque_elements
 from handspring.models.vault_gymnast import (
     GYMNAST_BODIES,
     JOINT_OFFSETS,
@@ -151,13 +150,9 @@ class RecordedFlight:
 class FlightTorques:
     """Torque-driven contact joints kept driven by their generators in the air: ``drives``
     {joint: :class:`~handspring.models.vault.TorqueDrive`} (the contact's, activations on the
-    trial's clock, the final levels held after their ramps), and passive end stops
-    ``end_stops`` {hip|knee: coefficients with k1, k2, k3, k4, lower, upper}, one leg, the
-    landing model's (:data:`handspring.models.landing.LIMIT_ANGLES`: the vault tree
-    coordinates of hip and knee are those stops' angles a)."""
+    trial's clock, the final levels held after their ramps, and each drive's end stop)."""
 
     drives: dict
-    end_stops: dict = field(default_factory=dict)
 
 
 def ballistic_flight_time(takeoff: dict, params) -> float:
@@ -213,9 +208,7 @@ def build_flight_spec(params, motions: dict, held: dict[str, float], torques: Fl
         if joint not in driven:
             spec.prescribe(joint, motion)
     for joint, drive in driven.items():
-        spec.add(torque_actuator(joint, drive))
-        if joint in torques.end_stops:
-            spec.add(both_legs_end_stop(joint, torques.end_stops[joint]))
+        spec.add(*torque_elements(joint, drive))
     for dependent, (joint, b, c) in dependent_tables(spec, params.gymnast).items():
         spec.prescribe(dependent, Constant(held[dependent]) if joint in driven else FunctionOf(joint, b, c))
     return spec

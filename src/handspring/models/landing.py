@@ -43,6 +43,7 @@ from handspring.engine.kinematics import group_momentum
 from handspring.engine.model import FRICTION_STATE_SLIDE, mode_size, state_size
 from handspring.forces.joint_actuators import static_contractile_angles
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
+from handspring.models.end_stops import both_legs_end_stop
 from handspring.models.landing_gymnast import (
     ANGLE_MAP,
     CONTACT_POINTS,
@@ -202,13 +203,6 @@ def joint_limits(params: LandingParameters) -> list[CoordinateLimit]:
         out.append(both_legs_end_stop(joint, getattr(params.joint_limits, joint), sign=s_a * s_q,
                                       offset=s_a * (offset - origin) * DEG))
     return out
-
-
-def both_legs_end_stop(coordinate: str, c, sign: float = 1.0, offset: float = 0.0) -> CoordinateLimit:
-    """The end stop of one leg's coefficients ``c`` (k1..k4, lower, upper) on a coordinate that
-    moves both legs (the torques doubled), its angle a = sign·q + offset (rad)."""
-    return CoordinateLimit(f"{coordinate}_limit", coordinate, k1=2.0 * c.k1, k2=c.k2, k3=2.0 * c.k3, k4=c.k4,
-                           lower=c.lower, upper=c.upper, sign=sign, offset=offset)
 
 
 def build_spec(params: LandingParameters, vault: str, model: int = 1, activations=None,

@@ -30,6 +30,7 @@ from handspring.engine.model import (
 )
 from handspring.engine.ppoly import ppoly_eval3
 from handspring.integrate.simulate import Histories, SimulationOptions, evaluate, run
+from handspring.models.end_stops import both_legs_end_stop
 from handspring.models.stick_figure import stick_columns
 from handspring.models.vault_gymnast import (
     CONTACT_POINTS,
@@ -83,7 +84,10 @@ class TorqueDrive:
     activations (A_i, T_i, A_u, T_u) with times on the trial's clock (s);
     ``multiplier`` 2 when a row describes one limb of a bilateral segment;
     ``reversed_angle``: the rows' joint angle is 360° minus the trial's (the
-    vault's shoulder and hip against Table A3's; extension then decreases the trial's angle).
+    vault's shoulder and hip against Table A3's; extension then decreases the trial's angle);
+    ``end_stop``: one leg's passive end-stop coefficients (k1..k4, lower, upper; a
+    :class:`~handspring.models.landing_parameters.JointLimit`) in the joint's vault tree
+    coordinate (rad), doubled for both legs, or None (no end stop).
     """
 
     extensor: tuple
@@ -92,6 +96,7 @@ class TorqueDrive:
     flexor_activation: tuple
     multiplier: float = 1.0
     reversed_angle: bool = False
+    end_stop: object | None = None
 
 
 @dataclass(frozen=True)
@@ -128,7 +133,7 @@ def build_spec(trial, params: VaultParameters, noise_sd=None, skin: SkinComplian
         c[:, 0] += JOINT_OFFSETS[joint]
         if joint in torque_driven:
             recorded[joint] = (np.asarray(trial.time), np.array([ppoly_eval3(b, c, float(t))[0] for t in trial.time]))
-            spec.add(torque_actuator(joint, torque_driven[joint]))
+            spec.add(*torque_elements(joint, torque_driven[joint]))
         else:
             spec.prescribe(joint, TimeFunction(b, c))
     prescribe_dependent(spec, params.gymnast, recorded)
@@ -140,6 +145,15 @@ def build_spec(trial, params: VaultParameters, noise_sd=None, skin: SkinComplian
         spec.add(PseudoCoulombFriction(FRICTION_NAME, CONTACT_POINTS, reference="knuckle", mu=f.mu, b=f.b, v_lim=f.v_lim,
                                         viscous_cap=f.viscous_cap))
     return spec
+
+
+def torque_elements(joint: str, drive: TorqueDrive) -> list:
+    """The spec elements of ``drive`` on the vault tree coordinate ``joint``: its
+    :class:`TorqueActuator` and, if it has one, its end stop (both legs)."""
+    elements = [torque_actuator(joint, drive)]
+    if drive.end_stop is not None:
+        elements.append(both_legs_end_stop(joint, drive.end_stop))
+    return elements
 
 
 def torque_actuator(joint: str, drive: TorqueDrive) -> TorqueActuator:

@@ -45,6 +45,7 @@ from handspring.models.vault import TorqueDrive
 
 TECHNIQUE_JOINTS = ("shoulder", "hip", "knee")
 REVERSED_JOINTS = ("shoulder", "hip")  # the trial's angle is 360° minus Table A3's
+END_STOP_JOINTS = ("hip", "knee")  # the landing parameters' end stops (Anderson & Pandy 1999)
 KEYS = ("initial", "ramp_start_s", "final", "ramp_end_s")
 FLIGHT = "flight"
 FLIGHT_KEYS = ("hip_deg", "knee_deg", "start", "end")
@@ -132,11 +133,14 @@ def technique_toml(technique: dict, preparation: LandingPreparation | None = Non
 
 
 def torque_drives(technique: dict, strength: LandingParameters) -> dict[str, TorqueDrive]:
-    """The :class:`TorqueDrive` of each joint of ``technique`` with ``strength``'s Table A3 rows."""
+    """The :class:`TorqueDrive` of each joint of ``technique`` with ``strength``'s Table A3 rows
+    and, for hip and knee, its passive end stops (``strength.joint_limits``: the vault tree
+    coordinates of hip and knee are those stops' angles; the shoulder has none)."""
     return {joint: TorqueDrive(extensor=tuple(strength.torque_generator_row(joint, "extensor")),
                                flexor=tuple(strength.torque_generator_row(joint, "flexor")),
                                extensor_activation=tuple(map(float, acts[0])),
                                flexor_activation=tuple(map(float, acts[1])),
                                multiplier=float(strength.strength.multiplier),
-                               reversed_angle=joint in REVERSED_JOINTS)
+                               reversed_angle=joint in REVERSED_JOINTS,
+                               end_stop=getattr(strength.joint_limits, joint) if joint in END_STOP_JOINTS else None)
             for joint, acts in technique.items()}
