@@ -18,10 +18,11 @@ flight's landing preparation (:class:`~handspring.models.flight.LandingPreparati
     knee_deg = 143.0
     start = 0.5           # fractions of the ballistic flight time
     end = 0.9
- Strength: the
-landing parameters' Table A3 rows (or a subject's own, ``--subject``), one limb
-each, doubled for both arms or legs (``strength.multiplier``). The wrist has no
-row in Table A3, so it stays angle-driven.
+
+Strength: the landing parameters' Table A3 rows (or a subject's own,
+``--subject``), one limb each, doubled for both arms or legs
+(``strength.multiplier``); hips and knees also get the landing parameters'
+passive end stops. The wrist has no row in Table A3, so it stays angle-driven.
 
 Angle conventions: Table A3's joint angles are the landing model's (180°
 straight, extension increasing the angle). The vault trial's knee and shoulder
