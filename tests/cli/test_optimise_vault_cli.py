@@ -58,6 +58,20 @@ def test_resume_replays_the_journal(run_dir):
     assert json.loads((out / "best.json").read_text()) == before
 
 
+def test_the_ga_runs_and_resumes_too(tmp_path):
+    """--optimizer ga (the default is CMA-ES): 32 vaults, then --resume with 32 more replays the
+    first 32 from the journal and keeps the best unless a later vault beats it."""
+    ga = [*SMALL, "--optimizer", "ga", "--out", str(tmp_path)]
+    res = runner.invoke(app, [*ga, "--evaluations", "32"])
+    assert res.exit_code == 0, res.output
+    first = json.loads((tmp_path / "best.json").read_text())
+    res = runner.invoke(app, [*ga, "--evaluations", "64", "--resume"])
+    assert res.exit_code == 0, res.output
+    assert "(32 from the checkpoint)" in res.output
+    run = json.loads((tmp_path / "run.json").read_text())
+    assert run["evaluations"] == 64 and run["best"]["score"] <= first["score"]
+
+
 def test_a_limit_no_technique_meets_is_reported_infeasible(tmp_path):
     res = runner.invoke(app, [*SMALL, "--evaluations", "32", "--max-load", "vgrf=10", "--out", str(tmp_path)])
     assert res.exit_code == 0, res.output

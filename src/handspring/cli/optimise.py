@@ -28,7 +28,8 @@ def optimise_vault_cmd(
                                        "shoulder_jrf, thigh_bending, shank_bending"),
     joints: str = typer.Option("hip", help="comma-separated torque-driven joints (shoulder, hip, knee)"),
     evaluations: int = typer.Option(..., help="whole-vault simulations to spend (whole generations)"),
-    optimizer: str = typer.Option("ga", help="ga | cmaes"),
+    optimizer: str = typer.Option("cmaes", help="cmaes | ga (docs/technique.md: CMA-ES finds more rotation in "
+                                  "the same budget)"),
     population: int = typer.Option(32, help="population per generation"),
     trial: str = typer.Option("demo:vault-L1", help="vault trial whose other joints and initial conditions are kept"),
     friction: str = typer.Option("two-state", help="two-state | pseudo-coulomb"),
