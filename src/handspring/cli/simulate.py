@@ -286,6 +286,7 @@ def simulate_whole_vault_cmd(
 ):
     """Table contact, post-flight and landing on the mat: one simulation of one gymnast."""
     with command_errors():
+        from handspring.models.flight import FlightTorques
         from handspring.models.landing_activations import load_activations
         from handspring.models.landing_parameters import default_landing_parameters
         from handspring.models.whole_vault import simulate_whole_vault
@@ -308,7 +309,7 @@ def simulate_whole_vault_cmd(
                              "--technique)")
         result = simulate_whole_vault(t, vault, landing, landing_model, acts, contact_setup=contact_setup,
                                       preparation=_flight_drive(flight, t, preparation, technique),
-                                      torques=_flight_torques(drives) if flight_torque else None)
+                                      torques=FlightTorques(drives) if flight_torque else None)
         result.subject = f"{person.subject.name} ({person.subject.data_origin})"
         result.comparison = _whole_vault_comparison(result, t, trial)
     if save is not None or plot is not None:
@@ -350,13 +351,6 @@ def _flight_drive(choice: str, trial, preparation, technique_file):
     if choice == "recorded":
         return RecordedFlight(trial)
     return None if choice == "locked" else preparation or LandingPreparation()
-
-
-def _flight_torques(drives: dict):
-    """The contact's torque drives (with their end stops) kept in the air."""
-    from handspring.models.flight import FlightTorques
-
-    return FlightTorques(drives)
 
 
 def _whole_vault_comparison(result, trial, spec: str) -> dict | None:

@@ -72,7 +72,6 @@ from handspring.engine.model import (
     FUSED_PIECES,
     FUSED_ROOT,
     Model,
-    without_fused_subtrees,
 )
 from handspring.engine.ppoly import ppoly_find_interval
 
@@ -82,8 +81,15 @@ TIME_TOL = 1e-9  # s, as the drivers' range check
 
 
 def plain_model(model: Model) -> Model:
-    """The model with every frame integrated (its fused subtrees dropped)."""
-    return model if model.n_fused == 0 else without_fused_subtrees(model)
+    """The model with every frame integrated (frame_i's fused columns reset), or ``model`` itself
+    if it has no fused subtree."""
+    if model.n_fused == 0:
+        return model
+    frame_i = model.frame_i.copy()
+    frame_i[:, FRAME_FUSED] = -1
+    frame_i[:, FRAME_INTEGRATED] = np.arange(model.n_frame)
+    frame_i[:, FRAME_SUBTREE:] = -1
+    return model._replace(frame_i=frame_i, n_integrated=model.n_frame, n_fused=0)
 
 
 def has_fused_subtrees(model: Model) -> bool:

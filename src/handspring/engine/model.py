@@ -185,15 +185,6 @@ def fused_rows(model: Model) -> np.ndarray:
     return model.frame_i[: model.n_fused, FRAME_SUBTREE:]
 
 
-def without_fused_subtrees(model: Model) -> Model:
-    """``model`` with every frame integrated: no fused subtree (frame_i's fused columns reset)."""
-    frame_i = model.frame_i.copy()
-    frame_i[:, FRAME_FUSED] = -1
-    frame_i[:, FRAME_INTEGRATED] = np.arange(model.n_frame)
-    frame_i[:, FRAME_SUBTREE:] = -1
-    return model._replace(frame_i=frame_i, n_integrated=model.n_frame, n_fused=0)
-
-
 def state_size(model: Model) -> int:
     """Length of the continuous state y = [q_free, q̇_free, auxiliary states]."""
     return 2 * model.n_free + model.n_aux
